@@ -1,0 +1,112 @@
+//! `acutus check`: validate a file and print what a designer wants to see at a glance.
+
+use super::CliError;
+use crate::config::{Overrides, Source, load_vehicle};
+use crate::scenario::Scenario;
+use crate::vehicle::Vehicle;
+use nalgebra::{Matrix6, SymmetricEigen, Vector3};
+use std::io::Write;
+use std::path::Path;
+
+pub(super) fn check(path: &Path, out: &mut dyn Write) -> Result<(), CliError> {
+    let src = Source::load(path)?;
+    // A scenario is recognised by its `kind` key; anything else is checked as a vehicle, so a
+    // malformed file gets the vehicle parser's message with its line and column.
+    let is_scenario =
+        toml::from_str::<toml::Table>(src.text()).is_ok_and(|t| t.contains_key("kind"));
+    if is_scenario {
+        let sc = Scenario::load(path, &Overrides::default())?;
+        writeln!(out, "{}: valid scenario", path.display())?;
+        writeln!(out, "  name {}, kind {}", sc.name, sc.kind.as_str())?;
+        let s = &sc.settings;
+        writeln!(
+            out,
+            "  {} s at dt = {} s ({} steps) with {}, inputs {:?}, every {} step(s) recorded",
+            s.duration_s,
+            s.dt_s,
+            s.steps(),
+            s.method,
+            s.input_timing,
+            s.decimation
+        )?;
+        writeln!(out, "  vehicle {}", sc.vehicle_path.display())?;
+        describe_vehicle(&sc.vehicle, out)?;
+    } else {
+        let v = load_vehicle(path)?;
+        writeln!(out, "{}: valid vehicle", path.display())?;
+        describe_vehicle(&v, out)?;
+    }
+    Ok(())
+}
+
+fn v3(v: &Vector3<f64>) -> String {
+    format!("[{:.4}, {:.4}, {:.4}]", v.x, v.y, v.z)
+}
+
+fn describe_vehicle(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
+    let hull = v.hull();
+    let rb = hull.rigid_body();
+    let rs = hull.restoring();
+    let (w, b) = (rs.weight_n(), rs.buoyancy_n());
+    writeln!(out, "  name {}", v.name())?;
+    writeln!(out, "  mass m = {} kg", rb.mass_kg())?;
+    let sense = if w < b {
+        "positively buoyant: rises at rest"
+    } else if w > b {
+        "negatively buoyant: sinks at rest"
+    } else {
+        "neutrally buoyant"
+    };
+    writeln!(
+        out,
+        "  weight W = {w:.4} N, buoyancy B = {b:.4} N, W - B = {:.4} N ({sense})",
+        w - b
+    )?;
+    writeln!(
+        out,
+        "  centre of gravity r_g = {} m, centre of buoyancy r_b = {} m (body FRD)",
+        v3(&rs.r_g_m()),
+        v3(&rs.r_b_m())
+    )?;
+    let bg = rs.r_g_m() - rs.r_b_m();
+    writeln!(out, "  CB to CG r_g - r_b = {} m", v3(&bg))?;
+    match rs.static_trim() {
+        Some((roll, pitch)) => writeln!(
+            out,
+            "  static trim at rest: roll {:.3} deg, pitch {:.3} deg",
+            roll.to_degrees(),
+            pitch.to_degrees()
+        )?,
+        None => writeln!(
+            out,
+            "  static trim at rest: none (W r_g = B r_b: neutral in every attitude)"
+        )?,
+    }
+    let m: Matrix6<f64> = *hull.mass_matrix();
+    writeln!(
+        out,
+        "  total mass matrix M = M_RB + M_A (SI: kg, kg m, kg m^2):"
+    )?;
+    for i in 0..6 {
+        let row: Vec<String> = (0..6).map(|j| format!("{:>10.4}", m[(i, j)])).collect();
+        writeln!(out, "    {}", row.join(" "))?;
+    }
+    let eig = SymmetricEigen::new(m).eigenvalues;
+    let (lo, hi) = (eig.min(), eig.max());
+    writeln!(
+        out,
+        "  eigenvalues of M in [{lo:.4e}, {hi:.4e}], condition number {:.3e}",
+        hi / lo
+    )?;
+    writeln!(
+        out,
+        "  Coriolis-centripetal terms: C_RB {}, C_A {}",
+        on_off(rb.coriolis()),
+        on_off(hull.added_mass().coriolis())
+    )?;
+    Ok(())
+}
+
+fn on_off(b: bool) -> &'static str {
+    if b { "on" } else { "off" }
+}

@@ -1,0 +1,168 @@
+//! The command-line interface: argument parsing (clap derive) and one function per subcommand.
+//! `main.rs` only calls [`main_with_args`] and exits with its code.
+
+mod check;
+
+use crate::Error;
+use crate::config::Overrides;
+use crate::scenario::Scenario;
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// acutus: simulate hybrid aerial-underwater robots (Fossen 6-DOF hull dynamics).
+#[derive(Debug, Parser)]
+#[command(name = "acutus", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scenario and write one CSV per case plus summary.json.
+    ///
+    /// Example: acutus run data/scenarios/buoyant-ascent.toml -o out/ascent
+    Run(RunArgs),
+    /// Validate a vehicle or scenario file and print derived quantities (total M, W - B,
+    /// centres, static trim).
+    ///
+    /// Example: acutus check data/vehicles/cylinder/vehicle.toml
+    Check(CheckArgs),
+}
+
+/// Arguments of `acutus run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Output directory (default: out/<scenario name>).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Use this vehicle file instead of the one the scenario names.
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Override the scenario's fixed step, s.
+    #[arg(long, value_name = "SECONDS")]
+    pub dt: Option<f64>,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Arguments of `acutus check`.
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// A vehicle or scenario file (TOML); scenarios are recognised by their `kind` key.
+    pub file: PathBuf,
+}
+
+/// Parses `args`, runs the command, prints any error chain to stderr and returns the exit
+/// code: 0 success, 1 simulation failed, 2 bad input or I/O.
+pub fn main_with_args<I, T>(args: I) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { 2 } else { 0 };
+        }
+    };
+    let mut out = std::io::stdout().lock();
+    match run(cli, &mut out) {
+        Ok(()) => 0,
+        Err(CliError::BrokenPipe) => 0,
+        Err(CliError::Acutus(e)) => {
+            let mut msg = format!("error: {e}");
+            let mut src = std::error::Error::source(&e);
+            while let Some(s) = src {
+                msg.push_str(&format!("\n  caused by: {s}"));
+                src = s.source();
+            }
+            eprintln!("{msg}");
+            e.exit_code()
+        }
+    }
+}
+
+/// Errors at the CLI level: the library's, or stdout closed by the reader (not an error).
+#[derive(Debug)]
+pub enum CliError {
+    /// A library error.
+    Acutus(Error),
+    /// stdout was closed (for example piped into `head`).
+    BrokenPipe,
+}
+
+impl From<Error> for CliError {
+    fn from(e: Error) -> Self {
+        CliError::Acutus(e)
+    }
+}
+
+impl From<crate::config::ConfigError> for CliError {
+    fn from(e: crate::config::ConfigError) -> Self {
+        CliError::Acutus(e.into())
+    }
+}
+
+impl From<std::io::Error> for CliError {
+    fn from(e: std::io::Error) -> Self {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            CliError::BrokenPipe
+        } else {
+            CliError::Acutus(crate::output::OutputError::io("<stdout>", "write", e).into())
+        }
+    }
+}
+
+/// Runs a parsed command, writing human-readable output to `out`.
+pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
+    match cli.command {
+        Command::Run(a) => run_scenario(a, out),
+        Command::Check(a) => check::check(&a.file, out),
+    }
+}
+
+fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let overrides = Overrides {
+        vehicle: a.vehicle,
+        dt_s: a.dt,
+    };
+    let scenario = Scenario::load(&a.scenario, &overrides)?;
+    let dir = a
+        .output
+        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    let summary = scenario.run(&dir)?;
+    if !a.quiet {
+        let cases = summary["cases"].as_array().map_or(0, |c| c.len());
+        writeln!(
+            out,
+            "{}: {} case(s), {} s at dt = {} s with {}, vehicle {}",
+            scenario.name,
+            cases,
+            scenario.settings.duration_s,
+            scenario.settings.dt_s,
+            scenario.settings.method,
+            scenario.vehicle.name()
+        )?;
+        writeln!(out, "wrote {}", dir.display())?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn cli_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+}

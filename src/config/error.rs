@@ -1,0 +1,76 @@
+//! Errors for input files, with the file, key path, line, constraint and value.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A problem with an input file. Every variant names the file; validation errors also name the
+/// key path (`rigid_body.mass_kg`, `control_surface[1].area_m2`), the line where it is known,
+/// the constraint and the value received.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML or does not match the expected structure (unknown key, wrong
+    /// type, missing key). The message is the TOML parser's, with its line and column.
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, including line, column and the offending text.
+        message: String,
+    },
+    /// A value parsed but breaks a constraint.
+    #[error("{}{}: {key} must be {constraint}, got {value}", path.display(), Line(*line))]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the key, when known.
+        line: Option<usize>,
+        /// Dotted key path.
+        key: String,
+        /// The constraint, with units.
+        constraint: String,
+        /// The value received.
+        value: String,
+    },
+    /// A CSV table is malformed.
+    #[error("{}{}: {message}", path.display(), Line(*line))]
+    Table {
+        /// The table file.
+        path: PathBuf,
+        /// 1-based line in the CSV file, when known.
+        line: Option<usize>,
+        /// What is wrong, naming the column where relevant.
+        message: String,
+    },
+}
+
+struct Line(Option<usize>);
+
+impl fmt::Display for Line {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(l) => write!(f, ":{l}"),
+            None => Ok(()),
+        }
+    }
+}
+
+impl ConfigError {
+    /// The file the error is about.
+    pub fn path(&self) -> &Path {
+        match self {
+            ConfigError::Io { path, .. }
+            | ConfigError::Parse { path, .. }
+            | ConfigError::Invalid { path, .. }
+            | ConfigError::Table { path, .. } => path,
+        }
+    }
+}

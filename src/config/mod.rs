@@ -1,0 +1,21 @@
+//! Input files: serde structs that mirror the TOML exactly (`deny_unknown_fields`, unit-suffixed
+//! keys), and validation into the runtime types. After validation the physics never checks again.
+
+mod error;
+mod matrix;
+mod scenario;
+mod source;
+mod vehicle;
+
+pub use error::ConfigError;
+pub use matrix::SquareMatrix;
+pub use scenario::{
+    InitialConfig, InputTiming, OutputConfig, Overrides, ScenarioConfig, ScenarioKind,
+    ScheduleConfig, WrenchFrame, WrenchPointConfig,
+};
+pub use source::Source;
+pub(crate) use vehicle::positive;
+pub use vehicle::{
+    AddedMassConfig, DampingConfig, EnvironmentConfig, RestoringConfig, RigidBodyConfig,
+    VehicleConfig, load_vehicle,
+};

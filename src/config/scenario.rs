@@ -1,0 +1,193 @@
+//! Scenario files: what to run, on which vehicle, for how long, with which inputs.
+
+use super::{ConfigError, Source, positive};
+use crate::integrator::Method;
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// The kind of scenario (`kind = "schedule"`); each kind reads its own section.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum ScenarioKind {
+    /// Open-loop inputs on a time schedule (`[schedule]`).
+    Schedule,
+}
+
+impl ScenarioKind {
+    /// The name used in files and in `summary.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ScenarioKind::Schedule => "schedule",
+        }
+    }
+}
+
+/// When inputs are evaluated during a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InputTiming {
+    /// Evaluated once at the start of each step and held for all stages (zero-order hold).
+    #[default]
+    Held,
+    /// Evaluated at every stage time `t + c_i h` (as Simulink does for its source blocks).
+    Stage,
+}
+
+/// A whole scenario file. Keys are documented in `docs/scenario.md`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioConfig {
+    /// Name used for the output directory and the case (default: the file stem).
+    pub name: Option<String>,
+    /// Free text.
+    pub description: Option<String>,
+    /// Which kind of scenario.
+    pub kind: ScenarioKind,
+    /// Path to the vehicle file, relative to this file.
+    pub vehicle: String,
+    /// Simulated time, s, > 0.
+    pub duration_s: f64,
+    /// Fixed step, s, in (0, duration_s] (default 0.01).
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    /// Integrator (default `rk4`).
+    #[serde(default)]
+    pub integrator: Method,
+    /// Input evaluation within a step (default `held`).
+    #[serde(default)]
+    pub input_timing: InputTiming,
+    /// `[initial]` state (default: at rest at the origin, level, heading north).
+    #[serde(default)]
+    pub initial: InitialConfig,
+    /// `[output]` options.
+    #[serde(default)]
+    pub output: OutputConfig,
+    /// `[schedule]`, for `kind = "schedule"`.
+    pub schedule: Option<ScheduleConfig>,
+}
+
+fn default_dt() -> f64 {
+    0.01
+}
+
+/// `[initial]`: the state at t = 0.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialConfig {
+    /// Position of the body origin in NED, m (z is depth).
+    #[serde(default)]
+    pub position_m: [f64; 3],
+    /// ZYX Euler angles [roll, pitch, yaw] in degrees (or give `euler_rad`).
+    pub euler_deg: Option<[f64; 3]>,
+    /// ZYX Euler angles [roll, pitch, yaw] in radians (or give `euler_deg`).
+    pub euler_rad: Option<[f64; 3]>,
+    /// Body linear velocity [u, v, w], m/s.
+    #[serde(default)]
+    pub velocity_m_s: [f64; 3],
+    /// Body angular velocity [p, q, r], rad/s.
+    #[serde(default)]
+    pub angular_velocity_rad_s: [f64; 3],
+}
+
+/// `[output]`: what the recorder writes.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputConfig {
+    /// Write one row every `decimation` steps (default 1: every step). The first and the
+    /// last sample are always written.
+    #[serde(default = "one")]
+    pub decimation: u64,
+}
+
+fn one() -> u64 {
+    1
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self { decimation: 1 }
+    }
+}
+
+/// Frame in which a scheduled wrench is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WrenchFrame {
+    /// Body frame {b} (FRD), about the body origin: moves with the vehicle.
+    #[default]
+    Body,
+    /// World frame {n} (NED): fixed in space, force at the body origin, moment about it.
+    Ned,
+}
+
+/// `[schedule]`: open-loop inputs.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduleConfig {
+    /// Frame of the wrench points (default `body`).
+    #[serde(default)]
+    pub wrench_frame: WrenchFrame,
+    /// Breakpoints of a piecewise-linear external wrench, held constant before the first and
+    /// after the last; one point gives a constant wrench; none, no wrench.
+    #[serde(default)]
+    pub wrench: Vec<WrenchPointConfig>,
+}
+
+/// One breakpoint of the external wrench.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WrenchPointConfig {
+    /// Time, s, >= 0, strictly increasing along the list.
+    pub t_s: f64,
+    /// Force [X, Y, Z], N.
+    #[serde(default)]
+    pub force_n: [f64; 3],
+    /// Moment [K, M, N], N·m.
+    #[serde(default)]
+    pub moment_n_m: [f64; 3],
+}
+
+/// Command-line overrides applied to a scenario before validation.
+#[derive(Debug, Clone, Default)]
+pub struct Overrides {
+    /// Use this vehicle file instead of the scenario's.
+    pub vehicle: Option<PathBuf>,
+    /// Use this step instead of the scenario's, s.
+    pub dt_s: Option<f64>,
+}
+
+impl ScenarioConfig {
+    /// Checks the scalar constraints shared by every kind.
+    pub(crate) fn check_common(&self, src: &Source) -> Result<(), ConfigError> {
+        positive(src, "duration_s", self.duration_s)?;
+        positive(src, "dt_s", self.dt_s)?;
+        if self.dt_s > self.duration_s {
+            return Err(src.invalid(
+                "dt_s",
+                format!("<= duration_s ({} s)", self.duration_s),
+                self.dt_s,
+            ));
+        }
+        let steps = (self.duration_s / self.dt_s).ceil();
+        // 2^53 steps would lose the integer step count in f64 time; 1e12 is beyond any run.
+        if steps > 1e12 {
+            return Err(src.invalid(
+                "dt_s",
+                "such that duration_s / dt_s <= 1e12 steps",
+                self.dt_s,
+            ));
+        }
+        if self.output.decimation == 0 {
+            return Err(src.invalid("output.decimation", ">= 1", 0));
+        }
+        if self.initial.euler_deg.is_some() && self.initial.euler_rad.is_some() {
+            return Err(src.invalid(
+                "initial.euler_rad",
+                "given alone (initial.euler_deg is also given; keep one)",
+                format!("{:?}", self.initial.euler_rad.unwrap_or_default()),
+            ));
+        }
+        Ok(())
+    }
+}

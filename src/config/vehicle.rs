@@ -1,0 +1,340 @@
+//! Vehicle files (`vehicle.toml`): serde structs mirroring the file, and validation into a
+//! [`Vehicle`].
+
+use super::{ConfigError, Source, SquareMatrix};
+use crate::hydro::{AddedMass, Damping, Restoring};
+use crate::rigid_body::RigidBody;
+use crate::vehicle::{Environment, Hull, HullError, Vehicle};
+use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3};
+use serde::Deserialize;
+use std::path::Path;
+
+/// The whole vehicle file. Every section and key is documented in `docs/vehicle.md`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleConfig {
+    /// Display name (default: the file's directory name).
+    pub name: Option<String>,
+    /// Free text.
+    pub description: Option<String>,
+    /// `[environment]`.
+    #[serde(default)]
+    pub environment: EnvironmentConfig,
+    /// `[rigid_body]`.
+    pub rigid_body: RigidBodyConfig,
+    /// `[restoring]`.
+    pub restoring: RestoringConfig,
+    /// `[added_mass]` (default: none).
+    #[serde(default)]
+    pub added_mass: AddedMassConfig,
+    /// `[damping]` (default: none).
+    #[serde(default)]
+    pub damping: DampingConfig,
+}
+
+/// `[environment]`: physical constants.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentConfig {
+    /// g, m/s² (default 9.81).
+    #[serde(default = "default_gravity")]
+    pub gravity_m_s2: f64,
+    /// ρ_w, kg/m³ (default 1000, fresh water).
+    #[serde(default = "default_water")]
+    pub water_density_kg_m3: f64,
+    /// ρ_a, kg/m³ (default 1.225).
+    #[serde(default = "default_air")]
+    pub air_density_kg_m3: f64,
+}
+
+fn default_gravity() -> f64 {
+    Environment::default().gravity_m_s2
+}
+fn default_water() -> f64 {
+    Environment::default().water_density_kg_m3
+}
+fn default_air() -> f64 {
+    Environment::default().air_density_kg_m3
+}
+fn yes() -> bool {
+    true
+}
+
+impl Default for EnvironmentConfig {
+    fn default() -> Self {
+        Self {
+            gravity_m_s2: default_gravity(),
+            water_density_kg_m3: default_water(),
+            air_density_kg_m3: default_air(),
+        }
+    }
+}
+
+/// `[rigid_body]`: mass properties.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodyConfig {
+    /// m, kg, > 0.
+    pub mass_kg: f64,
+    /// Centre of gravity r_g in {b} (FRD) relative to the body origin, m (default 0).
+    #[serde(default)]
+    pub cg_m: [f64; 3],
+    /// Inertia about the CG in {b} axes, kg·m²: `[Ixx, Iyy, Izz]` or the full 3×3 matrix
+    /// (products of inertia with Fossen's sign: off-diagonal entries are -Ixy etc.).
+    pub inertia_kg_m2: SquareMatrix<3>,
+    /// Include C_RB(ν)ν (default true).
+    #[serde(default = "yes")]
+    pub coriolis: bool,
+}
+
+/// `[restoring]`: weight and buoyancy.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RestoringConfig {
+    /// Weight W, N (default m·g).
+    pub weight_n: Option<f64>,
+    /// Buoyancy B, N. Give this or `volume_m3`.
+    pub buoyancy_n: Option<f64>,
+    /// Displaced volume ∇, m³, giving B = ρ_w g ∇. Give this or `buoyancy_n`.
+    pub volume_m3: Option<f64>,
+    /// Centre of buoyancy r_b in {b}, m (default 0).
+    #[serde(default)]
+    pub cb_m: [f64; 3],
+}
+
+/// `[added_mass]`: M_A.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AddedMassConfig {
+    /// M_A in Fossen's sign convention (positive diagonal), SI (kg, kg·m, kg·m²): 6 numbers
+    /// (diagonal) or 6 rows of 6. Symmetric positive semidefinite. Default zero.
+    #[serde(default)]
+    pub matrix_kg: SquareMatrix<6>,
+    /// Include C_A(ν)ν (default true).
+    #[serde(default = "yes")]
+    pub coriolis: bool,
+}
+
+impl Default for AddedMassConfig {
+    fn default() -> Self {
+        Self {
+            matrix_kg: SquareMatrix::default(),
+            coriolis: true,
+        }
+    }
+}
+
+/// `[damping]`: D(ν) = L + Q|ν_j| by column, optionally per sign of ν_j.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingConfig {
+    /// Linear coefficients L for ν_j ≥ 0 (and for ν_j < 0 unless `linear_negative_si`), SI.
+    #[serde(default)]
+    pub linear_si: SquareMatrix<6>,
+    /// Quadratic coefficients Q for ν_j ≥ 0 (and ν_j < 0 unless `quadratic_negative_si`), SI.
+    #[serde(default)]
+    pub quadratic_si: SquareMatrix<6>,
+    /// Linear coefficients for ν_j < 0 (default: `linear_si`).
+    pub linear_negative_si: Option<SquareMatrix<6>>,
+    /// Quadratic coefficients for ν_j < 0 (default: `quadratic_si`).
+    pub quadratic_negative_si: Option<SquareMatrix<6>>,
+}
+
+/// Relative tolerance for symmetry checks: matrices typed by hand to 4-6 significant digits
+/// must match their transpose to far better than that.
+const SYMMETRY_RTOL: f64 = 1e-9;
+
+fn asymmetry<const N: usize>(m: &nalgebra::SMatrix<f64, N, N>) -> Option<(usize, usize)> {
+    let scale = m.amax().max(f64::MIN_POSITIVE);
+    for i in 0..N {
+        for j in (i + 1)..N {
+            if (m[(i, j)] - m[(j, i)]).abs() > SYMMETRY_RTOL * scale {
+                return Some((i, j));
+            }
+        }
+    }
+    None
+}
+
+fn fmt_matrix<const N: usize>(m: &nalgebra::SMatrix<f64, N, N>) -> String {
+    let rows: Vec<String> = (0..N)
+        .map(|i| {
+            let r: Vec<String> = (0..N).map(|j| format!("{}", m[(i, j)])).collect();
+            format!("[{}]", r.join(", "))
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
+}
+
+fn min_eigenvalue(m: &Matrix6<f64>) -> f64 {
+    let sym = 0.5 * (m + m.transpose());
+    SymmetricEigen::new(sym).eigenvalues.min()
+}
+
+impl VehicleConfig {
+    /// Reads and validates a vehicle file.
+    pub fn load(path: &Path) -> Result<(Self, Source), ConfigError> {
+        let src = Source::load(path)?;
+        let cfg: Self = src.parse()?;
+        Ok((cfg, src))
+    }
+
+    /// Validates every constraint and builds the runtime vehicle.
+    pub fn build(&self, src: &Source) -> Result<Vehicle, ConfigError> {
+        let env = &self.environment;
+        positive(src, "environment.gravity_m_s2", env.gravity_m_s2)?;
+        positive(
+            src,
+            "environment.water_density_kg_m3",
+            env.water_density_kg_m3,
+        )?;
+        positive(src, "environment.air_density_kg_m3", env.air_density_kg_m3)?;
+        let environment = Environment {
+            gravity_m_s2: env.gravity_m_s2,
+            water_density_kg_m3: env.water_density_kg_m3,
+            air_density_kg_m3: env.air_density_kg_m3,
+        };
+
+        let rb = &self.rigid_body;
+        positive(src, "rigid_body.mass_kg", rb.mass_kg)?;
+        let inertia: Matrix3<f64> = rb.inertia_kg_m2.0;
+        if let Some((i, j)) = asymmetry(&inertia) {
+            return Err(src.invalid(
+                "rigid_body.inertia_kg_m2",
+                format!("symmetric (entry [{i}][{j}] differs from [{j}][{i}])"),
+                fmt_matrix(&inertia),
+            ));
+        }
+        if inertia.cholesky().is_none() {
+            return Err(src.invalid(
+                "rigid_body.inertia_kg_m2",
+                "positive definite (every principal moment > 0)",
+                fmt_matrix(&inertia),
+            ));
+        }
+        let r_g = Vector3::from(rb.cg_m);
+        let rigid_body = RigidBody::new(rb.mass_kg, r_g, inertia, rb.coriolis);
+
+        let rs = &self.restoring;
+        let weight_n = match rs.weight_n {
+            Some(w) => {
+                positive(src, "restoring.weight_n", w)?;
+                w
+            }
+            None => rb.mass_kg * environment.gravity_m_s2,
+        };
+        let buoyancy_n = match (rs.buoyancy_n, rs.volume_m3) {
+            (Some(b), None) => {
+                non_negative(src, "restoring.buoyancy_n", b)?;
+                b
+            }
+            (None, Some(v)) => {
+                non_negative(src, "restoring.volume_m3", v)?;
+                environment.water_density_kg_m3 * environment.gravity_m_s2 * v
+            }
+            (Some(b), Some(v)) => {
+                return Err(src.invalid(
+                    "restoring.volume_m3",
+                    "given alone (restoring.buoyancy_n is also given; keep one)",
+                    format!("volume_m3 = {v}, buoyancy_n = {b}"),
+                ));
+            }
+            (None, None) => {
+                return Err(src.invalid("restoring", "given buoyancy_n or volume_m3", "neither"));
+            }
+        };
+        let restoring = Restoring::new(weight_n, buoyancy_n, r_g, Vector3::from(rs.cb_m));
+
+        let m_a: Matrix6<f64> = self.added_mass.matrix_kg.0;
+        if let Some((i, j)) = asymmetry(&m_a) {
+            return Err(src.invalid(
+                "added_mass.matrix_kg",
+                format!("symmetric (entry [{i}][{j}] differs from [{j}][{i}])"),
+                fmt_matrix(&m_a),
+            ));
+        }
+        let lam = min_eigenvalue(&m_a);
+        // Eigenvalues of a PSD matrix computed in floating point can come out at -1e-16·|M_A|.
+        if lam < -1e-9 * m_a.amax() {
+            return Err(src.invalid(
+                "added_mass.matrix_kg",
+                "positive semidefinite (smallest eigenvalue >= 0)",
+                format!("smallest eigenvalue {lam:.6e}"),
+            ));
+        }
+        let added_mass = AddedMass::new(m_a, self.added_mass.coriolis);
+
+        let d = &self.damping;
+        let damping = Damping::asymmetric(
+            d.linear_si.0,
+            d.quadratic_si.0,
+            d.linear_negative_si.unwrap_or(d.linear_si).0,
+            d.quadratic_negative_si.unwrap_or(d.quadratic_si).0,
+        );
+
+        let hull = Hull::new(rigid_body, added_mass, damping, restoring).map_err(|e| match e {
+            HullError::MassMatrixNotPositiveDefinite => src.invalid(
+                "added_mass.matrix_kg",
+                "such that M = M_RB + M_A is positive definite",
+                format!("M = {}", fmt_matrix(&(m_a + rb_m(self)))),
+            ),
+        })?;
+
+        let name = self
+            .name
+            .clone()
+            .unwrap_or_else(|| default_name(src.path()));
+        Ok(Vehicle::new(name, environment, hull))
+    }
+}
+
+fn rb_m(cfg: &VehicleConfig) -> Matrix6<f64> {
+    let rb = &cfg.rigid_body;
+    *RigidBody::new(
+        rb.mass_kg,
+        Vector3::from(rb.cg_m),
+        rb.inertia_kg_m2.0,
+        rb.coriolis,
+    )
+    .m_rb()
+}
+
+/// The default vehicle name: the directory holding `vehicle.toml`, else the file stem.
+fn default_name(path: &Path) -> String {
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("vehicle");
+    if stem == "vehicle" {
+        if let Some(dir) = path
+            .parent()
+            .and_then(|p| p.file_name())
+            .and_then(|s| s.to_str())
+        {
+            return dir.to_string();
+        }
+    }
+    stem.to_string()
+}
+
+pub(crate) fn positive(src: &Source, key: &str, v: f64) -> Result<(), ConfigError> {
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(src.invalid(key, "> 0", v))
+    }
+}
+
+pub(crate) fn non_negative(src: &Source, key: &str, v: f64) -> Result<(), ConfigError> {
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(src.invalid(key, ">= 0", v))
+    }
+}
+
+/// Loads and validates a vehicle file in one call.
+pub fn load_vehicle(path: &Path) -> Result<Vehicle, ConfigError> {
+    let (cfg, src) = VehicleConfig::load(path)?;
+    cfg.build(&src)
+}

@@ -1,0 +1,100 @@
+//! Reference problems shared by the tests and the benches: small vehicles whose motion has a
+//! closed form, so a wrong term shows up as a wrong number.
+
+use crate::hydro::{AddedMass, Damping, Restoring};
+use crate::math::EulerZyx;
+use crate::rigid_body::RigidBody;
+use crate::vehicle::{Environment, Hull, State, StateVector, Vehicle};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// Mass of the fixture cylinder, kg.
+pub const CYLINDER_MASS_KG: f64 = 10.0;
+/// Net upward force of the fixture cylinder, B - W, N.
+pub const CYLINDER_NET_BUOYANCY_N: f64 = 2.0;
+
+/// A solid cylinder 1 m long, radius 0.06 m, 10 kg, slightly positively buoyant
+/// (B - W = 2 N), CG and CB at the origin, diagonal added mass from strip theory
+/// (Y_v̇ = Z_ẇ = ρπr²L) and diagonal linear + quadratic damping. The same values as
+/// `data/vehicles/cylinder/vehicle.toml`.
+pub fn buoyant_cylinder() -> Vehicle {
+    let env = Environment::default();
+    let m = CYLINDER_MASS_KG;
+    let (r, l) = (0.06f64, 1.0f64);
+    let ixx = 0.5 * m * r * r;
+    let iyy = m * (3.0 * r * r + l * l) / 12.0;
+    let rb = RigidBody::new(
+        m,
+        Vector3::zeros(),
+        Matrix3::from_diagonal(&Vector3::new(ixx, iyy, iyy)),
+        true,
+    );
+    let a = env.water_density_kg_m3 * std::f64::consts::PI * r * r * l;
+    let m_a = Matrix6::from_diagonal(&Vector6::new(
+        0.1 * a,
+        a,
+        a,
+        0.0,
+        a * l * l / 12.0,
+        a * l * l / 12.0,
+    ));
+    let damping = Damping::new(
+        Matrix6::from_diagonal(&Vector6::new(2.0, 10.0, 10.0, 0.5, 2.0, 2.0)),
+        Matrix6::from_diagonal(&Vector6::new(3.0, 40.0, 40.0, 0.1, 4.0, 4.0)),
+    );
+    let w = m * env.gravity_m_s2;
+    let restoring = Restoring::new(
+        w,
+        w + CYLINDER_NET_BUOYANCY_N,
+        Vector3::zeros(),
+        Vector3::new(0.0, 0.0, -0.01),
+    );
+    let hull =
+        Hull::new(rb, AddedMass::new(m_a, true), damping, restoring).expect("fixture M is SPD");
+    Vehicle::new("buoyant cylinder", env, hull)
+}
+
+/// A free rigid body with asymmetric inertia (Ixx ≠ Iyy ≠ Izz), no added mass, no damping,
+/// W = B acting at the same point: the torque-free Euler top.
+pub fn torque_free_body() -> Vehicle {
+    let rb = RigidBody::new(
+        3.0,
+        Vector3::zeros(),
+        Matrix3::from_diagonal(&Vector3::new(0.2, 0.5, 0.9)),
+        true,
+    );
+    let w = 3.0 * 9.81;
+    let restoring = Restoring::new(w, w, Vector3::zeros(), Vector3::zeros());
+    let hull =
+        Hull::new(rb, AddedMass::zero(), Damping::zero(), restoring).expect("fixture M is SPD");
+    Vehicle::new("torque-free body", Environment::default(), hull)
+}
+
+/// A neutrally buoyant body (W = B at the same point) with linear surge damping only:
+/// `(m + X_u̇) u̇ = -X_u u`, so `u(t) = u₀ exp(-X_u t / (m + X_u̇))`.
+pub fn surge_decay_body(mass_kg: f64, x_udot_kg: f64, x_u_n_s_m: f64) -> Vehicle {
+    let rb = RigidBody::new(
+        mass_kg,
+        Vector3::zeros(),
+        Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1.0)),
+        true,
+    );
+    let mut m_a = Matrix6::zeros();
+    m_a[(0, 0)] = x_udot_kg;
+    let mut l = Matrix6::zeros();
+    l[(0, 0)] = x_u_n_s_m;
+    let w = mass_kg * 9.81;
+    let restoring = Restoring::new(w, w, Vector3::zeros(), Vector3::zeros());
+    let hull = Hull::new(
+        rb,
+        AddedMass::new(m_a, true),
+        Damping::new(l, Matrix6::zeros()),
+        restoring,
+    )
+    .expect("fixture M is SPD");
+    Vehicle::new("surge decay", Environment::default(), hull)
+}
+
+/// At rest, level, heading north, at depth `z_m` (NED).
+pub fn at_rest_at_depth(z_m: f64) -> StateVector {
+    State::at_rest(Vector3::new(0.0, 0.0, z_m), EulerZyx::default()).to_vector()
+}

@@ -1,0 +1,125 @@
+//! Added mass M_A and the added-mass Coriolis-centripetal matrix C_A(ν).
+
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// Hydrodynamic added mass: a symmetric positive-semidefinite 6×6 matrix in Fossen's sign
+/// convention, `M_A = -[X_u̇ X_v̇ …]` (positive diagonal for a real body).
+///
+/// Units: kg (translation block), kg·m (coupling blocks), kg·m² (rotation block); about the
+/// body origin o_b, in {b}. Zero entries (for example K_ṗ = 0 for a body of revolution) are
+/// legitimate; only M_RB + M_A must be positive definite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AddedMass {
+    m_a: Matrix6<f64>,
+    coriolis: bool,
+}
+
+impl AddedMass {
+    /// Wraps a checked M_A (symmetric positive semidefinite; the config layer checks it).
+    /// `coriolis = false` omits C_A(ν)ν from the equations of motion.
+    pub fn new(m_a: Matrix6<f64>, coriolis: bool) -> Self {
+        Self { m_a, coriolis }
+    }
+
+    /// No added mass (a body in air).
+    pub fn zero() -> Self {
+        Self::new(Matrix6::zeros(), false)
+    }
+
+    /// The matrix M_A.
+    pub fn m_a(&self) -> &Matrix6<f64> {
+        &self.m_a
+    }
+
+    /// Whether C_A(ν)ν enters the equations of motion.
+    pub fn coriolis(&self) -> bool {
+        self.coriolis
+    }
+
+    fn blocks(&self, nu: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let a11: Matrix3<f64> = self.m_a.fixed_view::<3, 3>(0, 0).into_owned();
+        let a12: Matrix3<f64> = self.m_a.fixed_view::<3, 3>(0, 3).into_owned();
+        let a21: Matrix3<f64> = self.m_a.fixed_view::<3, 3>(3, 0).into_owned();
+        let a22: Matrix3<f64> = self.m_a.fixed_view::<3, 3>(3, 3).into_owned();
+        let v = Vector3::new(nu[0], nu[1], nu[2]);
+        let w = Vector3::new(nu[3], nu[4], nu[5]);
+        (a11 * v + a12 * w, a21 * v + a22 * w)
+    }
+
+    /// Added-mass Coriolis-centripetal matrix, skew-symmetric for every ν:
+    ///
+    /// ```text
+    /// C_A(ν) = [ 0₃ₓ₃          -S(A₁₁v + A₁₂ω) ]
+    ///          [ -S(A₁₁v + A₁₂ω)  -S(A₂₁v + A₂₂ω) ]     Fossen (2021), eq. (6.43)
+    /// ```
+    /// where A_ij are the 3×3 blocks of M_A and ν = [v, ω] in {b} (m/s, rad/s).
+    pub fn c_a(&self, nu: &Vector6<f64>) -> Matrix6<f64> {
+        let (a, b) = self.blocks(nu);
+        let sa = a.cross_matrix();
+        let mut c = Matrix6::zeros();
+        c.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-sa));
+        c.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-sa));
+        c.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(-b.cross_matrix()));
+        c
+    }
+
+    /// The product C_A(ν)ν without building the matrix:
+    ///
+    /// ```text
+    /// C_A(ν)ν = [ -a×ω ; -a×v - b×ω ],   a = A₁₁v + A₁₂ω,  b = A₂₁v + A₂₂ω
+    /// ```
+    /// Units: N and N·m. Zero when the term is switched off. The Munk moment of a slender
+    /// body (destabilising in yaw and pitch) comes from the -a×v part.
+    #[inline]
+    pub fn coriolis_wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
+        if !self.coriolis {
+            return Vector6::zeros();
+        }
+        let (a, b) = self.blocks(nu);
+        let v = Vector3::new(nu[0], nu[1], nu[2]);
+        let w = Vector3::new(nu[3], nu[4], nu[5]);
+        let f = -a.cross(&w);
+        let t = -a.cross(&v) - b.cross(&w);
+        Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use proptest::prelude::*;
+
+    fn full_m_a() -> Matrix6<f64> {
+        // A symmetric PSD matrix with every coupling present: B Bᵀ for a fixed B.
+        let b = Matrix6::from_fn(|i, j| {
+            ((i * 7 + j * 3) % 5) as f64 * 0.3 - 0.4 + if i == j { 1.0 } else { 0.0 }
+        });
+        b * b.transpose()
+    }
+
+    proptest! {
+        #[test]
+        fn c_a_is_skew_symmetric_and_does_no_work(nu in prop::array::uniform6(-3.0f64..3.0)) {
+            let nu = Vector6::from(nu);
+            let am = AddedMass::new(full_m_a(), true);
+            let c = am.c_a(&nu);
+            assert_relative_eq!(c, -c.transpose(), epsilon = 1e-12);
+            prop_assert!(nu.dot(&(c * nu)).abs() < 1e-10);
+            assert_relative_eq!(am.coriolis_wrench(&nu), c * nu, epsilon = 1e-11);
+        }
+    }
+
+    #[test]
+    fn munk_moment_of_a_slender_body() {
+        // Slender body: Y_v̇ > X_u̇. Moving forward with a small sway velocity, C_A gives the
+        // yaw moment N = (Y_v̇ - X_u̇) u v (Fossen 2021, §6.3), which turns the body broadside.
+        let m_a = Matrix6::from_diagonal(&Vector6::new(0.5, 8.0, 8.0, 0.0, 0.25, 0.25));
+        let am = AddedMass::new(m_a, true);
+        let (u, v) = (2.0, 0.1);
+        let cnu = am.coriolis_wrench(&Vector6::new(u, v, 0.0, 0.0, 0.0, 0.0));
+        // C_A ν enters with a minus sign: the applied moment is -cnu[5].
+        assert_relative_eq!(-cnu[5], (8.0 - 0.5) * u * v, epsilon = 1e-12);
+    }
+}

@@ -1,0 +1,158 @@
+//! Hydrodynamic damping D(ν)ν with linear and quadratic, possibly cross-coupled and
+//! sign-asymmetric, coefficients.
+
+use nalgebra::{Matrix6, Vector6};
+
+/// Damping in the form `D_ij(ν) = L_ij + Q_ij |ν_j|`, with separate coefficient sets for
+/// ν_j ≥ 0 and ν_j < 0:
+///
+/// ```text
+/// (D(ν)ν)_i = Σ_j (L^±_ij + Q^±_ij |ν_j|) ν_j,   ± = sign of ν_j
+/// ```
+/// so column j of L and Q is taken from the positive or the negative set by the sign of ν_j.
+/// This covers Fossen's diagonal linear + quadratic damping (2021, eqs. 6.62-6.66), cross-coupled
+/// terms and asymmetric CFD fits. D(ν)ν enters the equations of motion on the left,
+/// `M ν̇ + … + D(ν)ν = τ`, so a positive diagonal dissipates energy.
+///
+/// Units: L in N·s/m, N·s, N·m·s/m or N·m·s (by block), Q in the same over m/s or rad/s;
+/// ν in {b}.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Damping {
+    linear_pos: Matrix6<f64>,
+    quadratic_pos: Matrix6<f64>,
+    linear_neg: Matrix6<f64>,
+    quadratic_neg: Matrix6<f64>,
+}
+
+impl Damping {
+    /// Symmetric-in-sign damping: the same L and Q for both signs of ν_j.
+    pub fn new(linear: Matrix6<f64>, quadratic: Matrix6<f64>) -> Self {
+        Self::asymmetric(linear, quadratic, linear, quadratic)
+    }
+
+    /// Damping with separate coefficients for ν_j ≥ 0 (`*_pos`) and ν_j < 0 (`*_neg`).
+    pub fn asymmetric(
+        linear_pos: Matrix6<f64>,
+        quadratic_pos: Matrix6<f64>,
+        linear_neg: Matrix6<f64>,
+        quadratic_neg: Matrix6<f64>,
+    ) -> Self {
+        Self {
+            linear_pos,
+            quadratic_pos,
+            linear_neg,
+            quadratic_neg,
+        }
+    }
+
+    /// No damping.
+    pub fn zero() -> Self {
+        Self::new(Matrix6::zeros(), Matrix6::zeros())
+    }
+
+    /// Coefficients for ν_j ≥ 0: (L, Q).
+    pub fn positive(&self) -> (&Matrix6<f64>, &Matrix6<f64>) {
+        (&self.linear_pos, &self.quadratic_pos)
+    }
+
+    /// Coefficients for ν_j < 0: (L, Q).
+    pub fn negative(&self) -> (&Matrix6<f64>, &Matrix6<f64>) {
+        (&self.linear_neg, &self.quadratic_neg)
+    }
+
+    /// The damping matrix D(ν) itself (columns chosen by the sign of ν_j).
+    pub fn d(&self, nu: &Vector6<f64>) -> Matrix6<f64> {
+        let mut d = Matrix6::zeros();
+        for j in 0..6 {
+            let (l, q) = self.columns(nu[j]);
+            let col = l.column(j) + q.column(j) * nu[j].abs();
+            d.set_column(j, &col);
+        }
+        d
+    }
+
+    #[inline]
+    fn columns(&self, nu_j: f64) -> (&Matrix6<f64>, &Matrix6<f64>) {
+        if nu_j >= 0.0 {
+            (&self.linear_pos, &self.quadratic_pos)
+        } else {
+            (&self.linear_neg, &self.quadratic_neg)
+        }
+    }
+
+    /// The damping wrench D(ν)ν, N and N·m (enters with a minus sign on the force side).
+    #[inline]
+    pub fn wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
+        let mut out = Vector6::zeros();
+        for j in 0..6 {
+            let nj = nu[j];
+            if nj == 0.0 {
+                continue;
+            }
+            let (l, q) = self.columns(nj);
+            let a = nj.abs();
+            for i in 0..6 {
+                out[i] += (l[(i, j)] + q[(i, j)] * a) * nj;
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use proptest::prelude::*;
+
+    #[test]
+    fn diagonal_fossen_damping() {
+        let d = Damping::new(
+            Matrix6::from_diagonal(&Vector6::repeat(2.0)),
+            Matrix6::from_diagonal(&Vector6::repeat(3.0)),
+        );
+        let nu = Vector6::new(1.0, -2.0, 0.5, 0.0, 0.1, -0.1);
+        let f = d.wrench(&nu);
+        for i in 0..6 {
+            assert_relative_eq!(
+                f[i],
+                2.0 * nu[i] + 3.0 * nu[i] * nu[i].abs(),
+                epsilon = 1e-15
+            );
+        }
+        assert_relative_eq!(d.d(&nu) * nu, f, epsilon = 1e-14);
+    }
+
+    #[test]
+    fn sign_selects_coefficients() {
+        let mut lp = Matrix6::zeros();
+        let mut ln = Matrix6::zeros();
+        lp[(0, 0)] = 1.0;
+        ln[(0, 0)] = 5.0;
+        lp[(2, 0)] = 0.5; // heave force from positive surge only
+        let d = Damping::asymmetric(lp, Matrix6::zeros(), ln, Matrix6::zeros());
+        let fwd = d.wrench(&Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+        let back = d.wrench(&Vector6::new(-1.0, 0.0, 0.0, 0.0, 0.0, 0.0));
+        assert_eq!((fwd[0], fwd[2]), (1.0, 0.5));
+        assert_eq!((back[0], back[2]), (-5.0, 0.0));
+    }
+
+    proptest! {
+        #[test]
+        fn positive_diagonal_damping_dissipates(
+            l in prop::array::uniform6(0.0f64..50.0),
+            q in prop::array::uniform6(0.0f64..50.0),
+            qn in prop::array::uniform6(0.0f64..50.0),
+            nu in prop::array::uniform6(-3.0f64..3.0),
+        ) {
+            let d = Damping::asymmetric(
+                Matrix6::from_diagonal(&Vector6::from(l)),
+                Matrix6::from_diagonal(&Vector6::from(q)),
+                Matrix6::from_diagonal(&Vector6::from(l)),
+                Matrix6::from_diagonal(&Vector6::from(qn)),
+            );
+            let nu = Vector6::from(nu);
+            prop_assert!(nu.dot(&d.wrench(&nu)) >= 0.0);
+        }
+    }
+}

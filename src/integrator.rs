@@ -1,0 +1,188 @@
+//! Explicit Runge-Kutta integrators defined by their Butcher tableau, held as data.
+//!
+//! ```text
+//! k_i = f(t + c_i h, x + h Σ_{j<i} a_ij k_j),   x_{n+1} = x_n + h Σ_i b_i k_i
+//! ```
+//! The methods shipped are explicit Euler (order 1), Heun (2), Bogacki-Shampine 3 (3; the
+//! third-order solution of Bogacki & Shampine 1989, which is Simulink's fixed-step "ode3") and
+//! the classic Runge-Kutta 4 (4, the default). Each step makes exactly `stages` calls of the
+//! derivative and allocates nothing: stages live on the stack.
+
+use nalgebra::SVector;
+use serde::Deserialize;
+use std::fmt;
+
+/// Largest number of stages a tableau may have.
+pub const MAX_STAGES: usize = 4;
+
+/// The coefficients of an explicit Runge-Kutta method (strictly lower-triangular `a`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ButcherTableau {
+    /// Human-readable name.
+    pub name: &'static str,
+    /// Number of stages s ≤ [`MAX_STAGES`].
+    pub stages: usize,
+    /// Order of accuracy p of the solution (global error O(h^p)).
+    pub order: u32,
+    /// Stage coefficients a_ij, used for j < i only.
+    pub a: [[f64; MAX_STAGES]; MAX_STAGES],
+    /// Solution weights b_i.
+    pub b: [f64; MAX_STAGES],
+    /// Stage times c_i (as fractions of h).
+    pub c: [f64; MAX_STAGES],
+}
+
+/// The explicit methods available to scenarios (`integrator = "rk4"` etc.).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Forward Euler, order 1, one stage.
+    Euler,
+    /// Heun's method (explicit trapezoid), order 2, two stages.
+    Heun,
+    /// Bogacki-Shampine, order 3, three stages; equals Simulink's fixed-step `ode3`.
+    Bs3,
+    /// Classic Runge-Kutta, order 4, four stages.
+    #[default]
+    Rk4,
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Method::Euler => "euler",
+            Method::Heun => "heun",
+            Method::Bs3 => "bs3",
+            Method::Rk4 => "rk4",
+        })
+    }
+}
+
+impl Method {
+    /// All methods, lowest order first.
+    pub const ALL: [Method; 4] = [Method::Euler, Method::Heun, Method::Bs3, Method::Rk4];
+
+    /// The Butcher tableau of this method.
+    pub fn tableau(self) -> ButcherTableau {
+        let z = [0.0; MAX_STAGES];
+        match self {
+            Method::Euler => ButcherTableau {
+                name: "explicit Euler",
+                stages: 1,
+                order: 1,
+                a: [z; MAX_STAGES],
+                b: [1.0, 0.0, 0.0, 0.0],
+                c: z,
+            },
+            Method::Heun => ButcherTableau {
+                name: "Heun",
+                stages: 2,
+                order: 2,
+                a: [z, [1.0, 0.0, 0.0, 0.0], z, z],
+                b: [0.5, 0.5, 0.0, 0.0],
+                c: [0.0, 1.0, 0.0, 0.0],
+            },
+            Method::Bs3 => ButcherTableau {
+                name: "Bogacki-Shampine 3",
+                stages: 3,
+                order: 3,
+                a: [z, [0.5, 0.0, 0.0, 0.0], [0.0, 0.75, 0.0, 0.0], z],
+                b: [2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0],
+                c: [0.0, 0.5, 0.75, 0.0],
+            },
+            Method::Rk4 => ButcherTableau {
+                name: "classic Runge-Kutta 4",
+                stages: 4,
+                order: 4,
+                a: [
+                    z,
+                    [0.5, 0.0, 0.0, 0.0],
+                    [0.0, 0.5, 0.0, 0.0],
+                    [0.0, 0.0, 1.0, 0.0],
+                ],
+                b: [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0],
+                c: [0.0, 0.5, 0.5, 1.0],
+            },
+        }
+    }
+}
+
+impl ButcherTableau {
+    /// One step of size `h` from `(t, x)`; `f(t, x)` is the derivative. Calls `f` exactly
+    /// `self.stages` times, at times `t + c_i h`.
+    #[inline]
+    pub fn step<const N: usize, F>(
+        &self,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        mut f: F,
+    ) -> SVector<f64, N>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    {
+        let mut k = [SVector::<f64, N>::zeros(); MAX_STAGES];
+        for i in 0..self.stages {
+            let mut xi = *x;
+            for (j, kj) in k.iter().enumerate().take(i) {
+                let a = self.a[i][j];
+                if a != 0.0 {
+                    xi.axpy(h * a, kj, 1.0);
+                }
+            }
+            k[i] = f(t + self.c[i] * h, &xi);
+        }
+        let mut out = *x;
+        for (i, ki) in k.iter().enumerate().take(self.stages) {
+            out.axpy(h * self.b[i], ki, 1.0);
+        }
+        out
+    }
+
+    /// Checks the consistency conditions Σ b_i = 1 and c_i = Σ_j a_ij (row-sum condition).
+    pub fn is_consistent(&self) -> bool {
+        let sb: f64 = self.b[..self.stages].iter().sum();
+        let rows = (0..self.stages)
+            .all(|i| (self.a[i][..i].iter().sum::<f64>() - self.c[i]).abs() < 1e-15);
+        (sb - 1.0).abs() < 1e-15 && rows
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    #[test]
+    fn tableaux_are_consistent() {
+        for m in Method::ALL {
+            assert!(m.tableau().is_consistent(), "{m}");
+        }
+    }
+
+    #[test]
+    fn derivative_calls_per_step_equal_stages() {
+        for (m, calls) in Method::ALL.into_iter().zip([1, 2, 3, 4]) {
+            let mut n = 0;
+            let x = Vector2::new(1.0, 0.0);
+            m.tableau().step(0.0, 0.1, &x, |_, x| {
+                n += 1;
+                Vector2::new(x[1], -x[0])
+            });
+            assert_eq!(n, calls, "{m}");
+        }
+    }
+
+    #[test]
+    fn stage_times_follow_c() {
+        let mut times = Vec::new();
+        Method::Bs3
+            .tableau()
+            .step(1.0, 0.01, &Vector2::new(0.0, 0.0), |t, x| {
+                times.push(t);
+                *x
+            });
+        // Simulink ode3 evaluates at t, t + h/2, t + 3h/4.
+        assert_eq!(times, vec![1.0, 1.005, 1.0075]);
+    }
+}

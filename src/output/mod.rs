@@ -1,0 +1,54 @@
+//! Output: files written under a temporary name and renamed into place on success, the
+//! streaming CSV recorder and the JSON summary.
+
+mod atomic;
+mod csv_recorder;
+
+pub use atomic::PendingFile;
+pub use csv_recorder::{CsvRecorder, STATE_COLUMNS};
+
+use std::path::PathBuf;
+
+/// A failure to write results.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum OutputError {
+    /// An I/O operation on an output path failed.
+    #[error("{}: cannot {action}: {source}", path.display())]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// What was being done ("create", "write", "rename to ...").
+        action: String,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+}
+
+impl OutputError {
+    pub(crate) fn io(
+        path: impl Into<PathBuf>,
+        action: impl Into<String>,
+        source: std::io::Error,
+    ) -> Self {
+        OutputError::Io {
+            path: path.into(),
+            action: action.into(),
+            source,
+        }
+    }
+}
+
+/// Writes `value` as pretty JSON to `path` atomically.
+pub fn write_json(path: &std::path::Path, value: &serde_json::Value) -> Result<(), OutputError> {
+    use std::io::Write;
+    let (pending, file) = PendingFile::create(path)?;
+    let mut w = std::io::BufWriter::new(file);
+    serde_json::to_writer_pretty(&mut w, value)
+        .map_err(|e| OutputError::io(pending.temp_path(), "write", e.into()))?;
+    w.write_all(b"\n")
+        .and_then(|_| w.flush())
+        .map_err(|e| OutputError::io(pending.temp_path(), "write", e))?;
+    drop(w);
+    pending.commit()
+}

@@ -1,0 +1,176 @@
+//! Rigid-body mass properties, the rigid-body mass matrix M_RB and the Coriolis-centripetal
+//! matrix C_RB(ν), both about the body origin o_b (Fossen 2021, ch. 3).
+//!
+//! The body origin need not be the centre of gravity: the inertia is given about the CG and
+//! transported to o_b with the parallel-axis theorem.
+
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// Mass, centre of gravity and inertia of the vehicle, with the derived M_RB.
+///
+/// Frames and units: `r_g` is the CG in the body frame {b} (FRD) relative to o_b, m;
+/// inertias in kg·m²; the mass in kg.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidBody {
+    mass_kg: f64,
+    r_g_m: Vector3<f64>,
+    inertia_cg_kg_m2: Matrix3<f64>,
+    inertia_o_kg_m2: Matrix3<f64>,
+    m_rb: Matrix6<f64>,
+    coriolis: bool,
+}
+
+impl RigidBody {
+    /// Builds the rigid body from checked values. The caller guarantees `mass_kg > 0` and an
+    /// inertia about the CG that is symmetric positive definite (the config layer checks both).
+    ///
+    /// `coriolis = false` omits C_RB(ν)ν from the equations of motion (the configuration the
+    /// published Acutus model runs; see `data/README.md`).
+    pub fn new(
+        mass_kg: f64,
+        r_g_m: Vector3<f64>,
+        inertia_cg_kg_m2: Matrix3<f64>,
+        coriolis: bool,
+    ) -> Self {
+        let s = r_g_m.cross_matrix();
+        // Parallel-axis theorem: I_b = I_g - m S²(r_g)   (Fossen 2021, eq. 3.37)
+        let inertia_o = inertia_cg_kg_m2 - mass_kg * s * s;
+        let mut m_rb = Matrix6::zeros();
+        m_rb.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(mass_kg * Matrix3::identity()));
+        m_rb.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-mass_kg * s));
+        m_rb.fixed_view_mut::<3, 3>(3, 0).copy_from(&(mass_kg * s));
+        m_rb.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia_o);
+        Self {
+            mass_kg,
+            r_g_m,
+            inertia_cg_kg_m2,
+            inertia_o_kg_m2: inertia_o,
+            m_rb,
+            coriolis,
+        }
+    }
+
+    /// Mass m, kg.
+    pub fn mass_kg(&self) -> f64 {
+        self.mass_kg
+    }
+
+    /// Centre of gravity r_g in {b}, m.
+    pub fn r_g_m(&self) -> Vector3<f64> {
+        self.r_g_m
+    }
+
+    /// Inertia about the CG, kg·m².
+    pub fn inertia_cg_kg_m2(&self) -> Matrix3<f64> {
+        self.inertia_cg_kg_m2
+    }
+
+    /// Inertia about the body origin, `I_b = I_g - m S²(r_g)`, kg·m².
+    pub fn inertia_o_kg_m2(&self) -> Matrix3<f64> {
+        self.inertia_o_kg_m2
+    }
+
+    /// Whether C_RB(ν)ν enters the equations of motion.
+    pub fn coriolis(&self) -> bool {
+        self.coriolis
+    }
+
+    /// Rigid-body mass matrix about o_b:
+    ///
+    /// ```text
+    /// M_RB = [ m I₃       -m S(r_g) ]
+    ///        [ m S(r_g)    I_b      ]        Fossen (2021), eq. (3.44)
+    /// ```
+    /// Units: kg, kg·m and kg·m² in the respective blocks.
+    pub fn m_rb(&self) -> &Matrix6<f64> {
+        &self.m_rb
+    }
+
+    /// Rigid-body Coriolis-centripetal matrix, skew-symmetric for every ν:
+    ///
+    /// ```text
+    /// C_RB(ν) = [ m S(ω)          -m S(ω) S(r_g) ]
+    ///           [ m S(r_g) S(ω)   -S(I_b ω)      ]     Fossen (2021), eq. (3.63), ν = [v, ω]
+    /// ```
+    /// ν in {b}: m/s and rad/s.
+    pub fn c_rb(&self, nu: &Vector6<f64>) -> Matrix6<f64> {
+        let w = Vector3::new(nu[3], nu[4], nu[5]);
+        let sw = w.cross_matrix();
+        let sr = self.r_g_m.cross_matrix();
+        let mut c = Matrix6::zeros();
+        c.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(self.mass_kg * sw));
+        c.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-self.mass_kg * sw * sr));
+        c.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(self.mass_kg * sr * sw));
+        c.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(-(self.inertia_o_kg_m2 * w).cross_matrix()));
+        c
+    }
+
+    /// The product C_RB(ν)ν, computed with cross products instead of building the matrix
+    /// (same value as `c_rb(nu) * nu`, used in the hot loop):
+    ///
+    /// ```text
+    /// C_RB(ν)ν = [ m ω×v - m ω×(r_g×ω)       ]
+    ///            [ m r_g×(ω×v) + ω×(I_b ω)   ]
+    /// ```
+    /// Units: N and N·m. Returns zero when the term is switched off.
+    #[inline]
+    pub fn coriolis_wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
+        if !self.coriolis {
+            return Vector6::zeros();
+        }
+        let v = Vector3::new(nu[0], nu[1], nu[2]);
+        let w = Vector3::new(nu[3], nu[4], nu[5]);
+        let m = self.mass_kg;
+        let wxv = w.cross(&v);
+        let f = m * (wxv - w.cross(&self.r_g_m.cross(&w)));
+        let t = m * self.r_g_m.cross(&wxv) + w.cross(&(self.inertia_o_kg_m2 * w));
+        Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use proptest::prelude::*;
+
+    fn body() -> RigidBody {
+        let i = Matrix3::new(0.5, 0.01, -0.02, 0.01, 1.2, 0.03, -0.02, 0.03, 1.5);
+        RigidBody::new(12.0, Vector3::new(0.05, -0.01, 0.08), i, true)
+    }
+
+    #[test]
+    fn m_rb_is_symmetric_positive_definite() {
+        let m = *body().m_rb();
+        assert_relative_eq!(m, m.transpose(), epsilon = 1e-15);
+        assert!(m.cholesky().is_some());
+    }
+
+    #[test]
+    fn parallel_axis_adds_m_r_squared() {
+        // A point offset 0.1 m along x: Iyy and Izz grow by m·0.01, Ixx does not.
+        let rb = RigidBody::new(2.0, Vector3::new(0.1, 0.0, 0.0), Matrix3::identity(), true);
+        let io = rb.inertia_o_kg_m2();
+        assert_relative_eq!(io[(0, 0)], 1.0, epsilon = 1e-15);
+        assert_relative_eq!(io[(1, 1)], 1.02, epsilon = 1e-15);
+        assert_relative_eq!(io[(2, 2)], 1.02, epsilon = 1e-15);
+    }
+
+    proptest! {
+        #[test]
+        fn c_rb_is_skew_symmetric_and_does_no_work(nu in prop::array::uniform6(-3.0f64..3.0)) {
+            let nu = Vector6::from(nu);
+            let rb = body();
+            let c = rb.c_rb(&nu);
+            assert_relative_eq!(c, -c.transpose(), epsilon = 1e-12);
+            // νᵀ C ν = 0: terms of size m|ν|² ~ 100 cancel to rounding.
+            prop_assert!((nu.dot(&(c * nu))).abs() < 1e-11);
+            assert_relative_eq!(rb.coriolis_wrench(&nu), c * nu, epsilon = 1e-11);
+        }
+    }
+}

@@ -1,0 +1,273 @@
+//! The fixed-step driver loop: advances the integrator, runs the discrete logic between steps,
+//! checks for divergence and hands samples to observers.
+
+use crate::config::InputTiming;
+use crate::integrator::Method;
+use crate::output::OutputError;
+use crate::vehicle::{Inputs, State, StateVector, Vehicle};
+
+/// Settings of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// Integration method.
+    pub method: Method,
+    /// Fixed step h, s.
+    pub dt_s: f64,
+    /// End time, s.
+    pub duration_s: f64,
+    /// Whether inputs are held over a step or evaluated at stage times.
+    pub input_timing: InputTiming,
+    /// Record every n-th step (the first and last samples always).
+    pub decimation: u64,
+}
+
+impl RunSettings {
+    /// Number of steps: the last step is shortened so the run ends exactly at `duration_s`.
+    /// A remainder below 1e-9 of a step is treated as rounding in `duration_s / dt_s`.
+    pub fn steps(&self) -> u64 {
+        let n = self.duration_s / self.dt_s;
+        let r = n.round();
+        if (n - r).abs() < 1e-9 * n.max(1.0) {
+            r as u64
+        } else {
+            n.ceil() as u64
+        }
+    }
+
+    /// Time at the start of step k: t_k = k·h (not accumulated, so no drift), capped at the end.
+    #[inline]
+    pub fn time(&self, k: u64) -> f64 {
+        (k as f64 * self.dt_s).min(self.duration_s)
+    }
+}
+
+/// What the discrete logic asks for after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Keep going.
+    Continue,
+    /// Stop now (the manoeuvre is complete).
+    Stop,
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum StopReason {
+    /// Reached `duration_s`.
+    EndTime,
+    /// The driver asked to stop.
+    Requested,
+}
+
+/// The inputs and discrete logic of a manoeuvre.
+pub trait Driver {
+    /// The inputs at time `t` for state `x`. Called once per step at its start when inputs are
+    /// held, or at each stage time otherwise. Must not allocate (it runs in the hot loop).
+    fn inputs(&self, t: f64, x: &StateVector) -> Inputs;
+
+    /// Discrete update after each completed step (manoeuvre phases, events).
+    fn after_step(&mut self, _t: f64, _x: &StateVector) -> Flow {
+        Flow::Continue
+    }
+
+    /// Names of the extra CSV columns this driver records after the 14 state columns.
+    fn extra_columns(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+
+    /// Values of the extra columns at a sample (`out.len()` equals the number of columns).
+    fn extras(&self, _t: f64, _x: &StateVector, _inputs: &Inputs, _out: &mut [f64]) {}
+}
+
+/// One recorded sample.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// Time, s.
+    pub t_s: f64,
+    /// Integrated state.
+    pub x: &'a StateVector,
+    /// Inputs at the sample time.
+    pub inputs: &'a Inputs,
+    /// Medium indicator ζ: 1 in air, 0 in water.
+    pub zeta: f64,
+    /// Values of the driver's extra columns.
+    pub extras: &'a [f64],
+}
+
+/// Receives samples as the run goes (CSV writer, metrics, progress).
+pub trait Observer {
+    /// Called for every recorded sample.
+    fn observe(&mut self, s: &Sample<'_>) -> Result<(), OutputError>;
+}
+
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<(), OutputError> {
+        self.0.observe(s)?;
+        self.1.observe(s)
+    }
+}
+
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<(), OutputError> {
+        (**self).observe(s)
+    }
+}
+
+/// A simulation that could not complete.
+#[derive(Debug, Clone, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The state became non-finite.
+    #[error(
+        "simulation diverged: the state became non-finite in the step from t = {last_t_s} s to t = {t_s} s; last finite state: {}",
+        describe(last_state)
+    )]
+    Diverged {
+        /// End time of the failed step, s.
+        t_s: f64,
+        /// Time of the last finite state, s.
+        last_t_s: f64,
+        /// The last finite state.
+        last_state: Box<StateVector>,
+    },
+}
+
+fn describe(x: &StateVector) -> String {
+    let s = State::from_vector(x);
+    let e = s.euler();
+    format!(
+        "x={:.6} y={:.6} z={:.6} m, phi={:.4} theta={:.4} psi={:.4} rad, u={:.6} v={:.6} w={:.6} m/s, p={:.6} q={:.6} r={:.6} rad/s",
+        s.p_n_m.x,
+        s.p_n_m.y,
+        s.p_n_m.z,
+        e.roll,
+        e.pitch,
+        e.yaw,
+        s.v_b_m_s.x,
+        s.v_b_m_s.y,
+        s.v_b_m_s.z,
+        s.omega_b_rad_s.x,
+        s.omega_b_rad_s.y,
+        s.omega_b_rad_s.z
+    )
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutcome {
+    /// Why it stopped.
+    pub reason: StopReason,
+    /// Final time, s.
+    pub t_s: f64,
+    /// Final state.
+    pub state: StateVector,
+    /// Steps taken.
+    pub steps: u64,
+}
+
+/// A run that failed, with what it had reached (observers have seen every finite sample).
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The physics failed.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// An observer failed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// Runs from `x0` at t = 0 to the end time or until the driver stops, recording through
+/// `observer`. The order between steps is fixed: divergence check, driver update, recording.
+pub fn simulate<D: Driver, O: Observer>(
+    vehicle: &Vehicle,
+    settings: &RunSettings,
+    x0: &StateVector,
+    driver: &mut D,
+    observer: &mut O,
+) -> Result<RunOutcome, RunError> {
+    let tableau = settings.method.tableau();
+    let n = settings.steps();
+    let mut extras = vec![0.0; driver.extra_columns().len()];
+    let mut x = *x0;
+    let mut record =
+        |t: f64, x: &StateVector, driver: &D, observer: &mut O| -> Result<(), OutputError> {
+            let u = driver.inputs(t, x);
+            driver.extras(t, x, &u, &mut extras);
+            observer.observe(&Sample {
+                t_s: t,
+                x,
+                inputs: &u,
+                zeta: vehicle.zeta(x),
+                extras: &extras,
+            })
+        };
+    record(0.0, &x, driver, observer)?;
+    for k in 0..n {
+        let t = settings.time(k);
+        let t_next = settings.time(k + 1);
+        let h = t_next - t;
+        let next = match settings.input_timing {
+            InputTiming::Held => {
+                let u = driver.inputs(t, &x);
+                vehicle.step(&tableau, t, h, &x, |_, _| u)
+            }
+            InputTiming::Stage => vehicle.step(&tableau, t, h, &x, |ts, xs| driver.inputs(ts, xs)),
+        };
+        if !next.iter().all(|v| v.is_finite()) {
+            return Err(SimError::Diverged {
+                t_s: t_next,
+                last_t_s: t,
+                last_state: Box::new(x),
+            }
+            .into());
+        }
+        x = next;
+        let flow = driver.after_step(t_next, &x);
+        let last = k + 1 == n || flow == Flow::Stop;
+        if last || (k + 1) % settings.decimation == 0 {
+            record(t_next, &x, driver, observer)?;
+        }
+        if flow == Flow::Stop {
+            return Ok(RunOutcome {
+                reason: StopReason::Requested,
+                t_s: t_next,
+                state: x,
+                steps: k + 1,
+            });
+        }
+    }
+    Ok(RunOutcome {
+        reason: StopReason::EndTime,
+        t_s: settings.time(n),
+        state: x,
+        steps: n,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings(duration_s: f64, dt_s: f64) -> RunSettings {
+        RunSettings {
+            method: Method::Rk4,
+            dt_s,
+            duration_s,
+            input_timing: InputTiming::Held,
+            decimation: 1,
+        }
+    }
+
+    #[test]
+    fn step_count_and_times() {
+        let s = settings(1.0, 0.1);
+        assert_eq!(s.steps(), 10);
+        assert_eq!(s.time(10), 1.0);
+        let s = settings(1.05, 0.1);
+        assert_eq!(s.steps(), 11);
+        assert_eq!(s.time(11), 1.05);
+        assert_eq!(settings(100.0, 0.01).steps(), 10_000);
+        assert_eq!(settings(45.36, 0.01).steps(), 4536);
+    }
+}

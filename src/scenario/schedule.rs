@@ -1,0 +1,117 @@
+//! The `schedule` scenario kind: open-loop inputs as functions of time.
+
+use super::runner::Driver;
+use crate::config::WrenchFrame;
+use crate::vehicle::{Inputs, StateVector};
+use nalgebra::Vector6;
+
+/// A piecewise-linear function of time through breakpoints `(t_i, y_i)`, held constant before
+/// the first and after the last breakpoint. Evaluation is a binary search: O(log n), no
+/// allocation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PiecewiseLinear<T> {
+    t_s: Vec<f64>,
+    y: Vec<T>,
+}
+
+impl<T> PiecewiseLinear<T>
+where
+    T: Copy
+        + std::ops::Add<Output = T>
+        + std::ops::Sub<Output = T>
+        + std::ops::Mul<f64, Output = T>,
+{
+    /// Breakpoints with strictly increasing times (checked by the caller); at least one.
+    pub fn new(t_s: Vec<f64>, y: Vec<T>) -> Self {
+        assert_eq!(t_s.len(), y.len(), "one value per breakpoint");
+        assert!(!t_s.is_empty(), "at least one breakpoint");
+        Self { t_s, y }
+    }
+
+    /// The value at time `t`.
+    #[inline]
+    pub fn at(&self, t: f64) -> T {
+        let n = self.t_s.len();
+        if t <= self.t_s[0] {
+            return self.y[0];
+        }
+        if t >= self.t_s[n - 1] {
+            return self.y[n - 1];
+        }
+        // First index with t_s[i] > t; 1 <= i <= n-1 here.
+        let i = self.t_s.partition_point(|&ti| ti <= t);
+        let (t0, t1) = (self.t_s[i - 1], self.t_s[i]);
+        let s = (t - t0) / (t1 - t0);
+        self.y[i - 1] + (self.y[i] - self.y[i - 1]) * s
+    }
+}
+
+/// Inputs of a `schedule` scenario: an external wrench on a time schedule.
+#[derive(Debug, Clone)]
+pub struct Schedule {
+    frame: WrenchFrame,
+    wrench: Option<PiecewiseLinear<Vector6<f64>>>,
+}
+
+impl Schedule {
+    /// A schedule with an optional piecewise-linear wrench in the given frame.
+    pub fn new(frame: WrenchFrame, wrench: Option<PiecewiseLinear<Vector6<f64>>>) -> Self {
+        Self { frame, wrench }
+    }
+
+    /// The wrench at `t` in the schedule's frame.
+    pub fn wrench_at(&self, t: f64) -> Vector6<f64> {
+        self.wrench
+            .as_ref()
+            .map_or_else(Vector6::zeros, |w| w.at(t))
+    }
+}
+
+impl Driver for Schedule {
+    fn inputs(&self, t: f64, _x: &StateVector) -> Inputs {
+        let w = self.wrench_at(t);
+        match self.frame {
+            WrenchFrame::Body => Inputs {
+                wrench_b: w,
+                ..Inputs::default()
+            },
+            WrenchFrame::Ned => Inputs {
+                wrench_n: w,
+                ..Inputs::default()
+            },
+        }
+    }
+
+    fn extra_columns(&self) -> Vec<&'static str> {
+        match self.frame {
+            WrenchFrame::Body => vec![
+                "fx_b_n", "fy_b_n", "fz_b_n", "mx_b_n_m", "my_b_n_m", "mz_b_n_m",
+            ],
+            WrenchFrame::Ned => vec![
+                "fx_n_n", "fy_n_n", "fz_n_n", "mx_n_n_m", "my_n_n_m", "mz_n_n_m",
+            ],
+        }
+    }
+
+    fn extras(&self, t: f64, _x: &StateVector, _inputs: &Inputs, out: &mut [f64]) {
+        out.copy_from_slice(self.wrench_at(t).as_slice());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn piecewise_linear_interpolates_and_holds() {
+        let f = PiecewiseLinear::new(vec![1.0, 3.0, 4.0], vec![0.0, 10.0, 10.0]);
+        assert_eq!(f.at(0.0), 0.0);
+        assert_eq!(f.at(1.0), 0.0);
+        assert_eq!(f.at(2.0), 5.0);
+        assert_eq!(f.at(3.5), 10.0);
+        assert_eq!(f.at(9.0), 10.0);
+        let c = PiecewiseLinear::new(vec![0.0], vec![7.0]);
+        assert_eq!(c.at(-1.0), 7.0);
+        assert_eq!(c.at(1.0), 7.0);
+    }
+}

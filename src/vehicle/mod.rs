@@ -1,0 +1,249 @@
+//! The vehicle: environment, hull force terms and (in later layers) actuators, with the state
+//! derivative ẋ = f(t, x, inputs).
+
+mod state;
+
+pub use state::{
+    IDX_POS, IDX_QUAT, IDX_RATE, IDX_VEL, STATE_DIM, State, StateVector, normalize_quaternion,
+};
+pub(crate) use state::{nu_of, quaternion_of};
+
+use crate::hydro::{AddedMass, Damping, Restoring};
+use crate::integrator::ButcherTableau;
+use crate::math::{quaternion_rate, rotation_from_wxyz};
+use crate::rigid_body::RigidBody;
+use nalgebra::{Cholesky, Matrix3, Matrix6, Vector3, Vector6};
+
+/// Physical constants of the surroundings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Environment {
+    /// Gravitational acceleration g, m/s².
+    pub gravity_m_s2: f64,
+    /// Water density ρ_w, kg/m³.
+    pub water_density_kg_m3: f64,
+    /// Air density ρ_a, kg/m³.
+    pub air_density_kg_m3: f64,
+}
+
+impl Default for Environment {
+    /// g = 9.81 m/s², fresh water 1000 kg/m³ (the Acutus paper's value), ISA sea-level air
+    /// 1.225 kg/m³.
+    fn default() -> Self {
+        Self {
+            gravity_m_s2: 9.81,
+            water_density_kg_m3: 1000.0,
+            air_density_kg_m3: 1.225,
+        }
+    }
+}
+
+/// The hull: rigid body, added mass, damping and restoring terms, and the total mass matrix
+/// M = M_RB + M_A with its inverse factored once at construction.
+#[derive(Debug, Clone)]
+pub struct Hull {
+    rigid_body: RigidBody,
+    added_mass: AddedMass,
+    damping: Damping,
+    restoring: Restoring,
+    m: Matrix6<f64>,
+    m_inv: Matrix6<f64>,
+}
+
+/// Why a set of hull terms does not make a hull.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum HullError {
+    /// M = M_RB + M_A has no Cholesky factor.
+    #[error("the total mass matrix M = M_RB + M_A is not positive definite")]
+    MassMatrixNotPositiveDefinite,
+}
+
+impl Hull {
+    /// Assembles the hull and factors M = M_RB + M_A (Cholesky; the matrix must be symmetric
+    /// positive definite).
+    pub fn new(
+        rigid_body: RigidBody,
+        added_mass: AddedMass,
+        damping: Damping,
+        restoring: Restoring,
+    ) -> Result<Self, HullError> {
+        let m = rigid_body.m_rb() + added_mass.m_a();
+        let m_sym = 0.5 * (m + m.transpose());
+        let chol = Cholesky::new(m_sym).ok_or(HullError::MassMatrixNotPositiveDefinite)?;
+        Ok(Self {
+            rigid_body,
+            added_mass,
+            damping,
+            restoring,
+            m: m_sym,
+            m_inv: chol.inverse(),
+        })
+    }
+
+    /// The rigid-body term.
+    pub fn rigid_body(&self) -> &RigidBody {
+        &self.rigid_body
+    }
+
+    /// The added-mass term.
+    pub fn added_mass(&self) -> &AddedMass {
+        &self.added_mass
+    }
+
+    /// The damping term.
+    pub fn damping(&self) -> &Damping {
+        &self.damping
+    }
+
+    /// The restoring term.
+    pub fn restoring(&self) -> &Restoring {
+        &self.restoring
+    }
+
+    /// Total mass matrix M = M_RB + M_A about o_b.
+    pub fn mass_matrix(&self) -> &Matrix6<f64> {
+        &self.m
+    }
+
+    /// M⁻¹, computed once from the Cholesky factor.
+    pub fn mass_matrix_inverse(&self) -> &Matrix6<f64> {
+        &self.m_inv
+    }
+
+    /// The hull's own wrench on the body (everything except τ), N and N·m in {b}:
+    ///
+    /// ```text
+    /// τ_hull = -C_RB(ν)ν - C_A(ν)ν - D(ν)ν - g(η)
+    /// ```
+    #[inline]
+    pub fn wrench(&self, r_nb: &Matrix3<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
+        -(self.rigid_body.coriolis_wrench(nu)
+            + self.added_mass.coriolis_wrench(nu)
+            + self.damping.wrench(nu)
+            + self.restoring.g(r_nb))
+    }
+
+    /// Body acceleration from Fossen's equation of motion,
+    ///
+    /// ```text
+    /// ν̇ = M⁻¹ (τ - C(ν)ν - D(ν)ν - g(η))        Fossen (2021), eq. (7.190); paper eq. (1)
+    /// ```
+    /// with τ the applied wrench in {b} (N, N·m). Returns [u̇ v̇ ẇ ṗ q̇ ṙ] in m/s², rad/s².
+    #[inline]
+    pub fn acceleration(
+        &self,
+        r_nb: &Matrix3<f64>,
+        nu: &Vector6<f64>,
+        tau: &Vector6<f64>,
+    ) -> Vector6<f64> {
+        self.m_inv * (tau + self.wrench(r_nb, nu))
+    }
+}
+
+/// Everything applied to the vehicle from outside the state, held constant over a step or
+/// evaluated at stage times (see `crate::scenario`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Inputs {
+    /// External wrench in {b} about o_b: [X, Y, Z, K, M, N] in N and N·m.
+    pub wrench_b: Vector6<f64>,
+    /// External wrench in NED: force at o_b and moment about o_b, N and N·m (rotated into {b}
+    /// inside the derivative).
+    pub wrench_n: Vector6<f64>,
+}
+
+/// A vehicle: its name, environment and hull.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    name: String,
+    environment: Environment,
+    hull: Hull,
+}
+
+impl Vehicle {
+    /// Assembles a vehicle.
+    pub fn new(name: impl Into<String>, environment: Environment, hull: Hull) -> Self {
+        Self {
+            name: name.into(),
+            environment,
+            hull,
+        }
+    }
+
+    /// The vehicle's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The environment constants.
+    pub fn environment(&self) -> &Environment {
+        &self.environment
+    }
+
+    /// The hull terms.
+    pub fn hull(&self) -> &Hull {
+        &self.hull
+    }
+
+    /// The state derivative ẋ = f(x, inputs): pure, allocation-free.
+    ///
+    /// ```text
+    /// ṗ_n = R_nb(q) v_b                     (Fossen 2021, eq. 2.83)
+    /// q̇   = T_q(q) ω_b
+    /// ν̇   = M⁻¹ (τ - C(ν)ν - D(ν)ν - g(η)),   τ = τ_ext,b + [R_nbᵀ f_ext,n ; R_nbᵀ m_ext,n]
+    /// ```
+    #[inline]
+    pub fn derivative(&self, x: &StateVector, inputs: &Inputs) -> StateVector {
+        let q = quaternion_of(x);
+        let r_nb = rotation_from_wxyz(q);
+        let nu = nu_of(x);
+        let v_b = Vector3::new(nu[0], nu[1], nu[2]);
+        let omega_b = Vector3::new(nu[3], nu[4], nu[5]);
+        let r_bn = r_nb.transpose();
+        let f_b = r_bn * inputs.wrench_n.fixed_rows::<3>(0);
+        let m_b = r_bn * inputs.wrench_n.fixed_rows::<3>(3);
+        let tau = inputs.wrench_b + Vector6::new(f_b.x, f_b.y, f_b.z, m_b.x, m_b.y, m_b.z);
+        let nu_dot = self.hull.acceleration(&r_nb, &nu, &tau);
+        let p_dot = r_nb * v_b;
+        let q_dot = quaternion_rate(q) * omega_b;
+        let mut dx = StateVector::zeros();
+        dx.fixed_rows_mut::<3>(IDX_POS).copy_from(&p_dot);
+        dx.fixed_rows_mut::<4>(IDX_QUAT).copy_from(&q_dot);
+        dx.fixed_rows_mut::<6>(IDX_VEL).copy_from(&nu_dot);
+        dx
+    }
+
+    /// One integrator step of size `h` from `(t, x)`, with `inputs(t_stage, x_stage)` giving the
+    /// inputs at each stage; the quaternion is renormalised afterwards.
+    #[inline]
+    pub fn step<F>(
+        &self,
+        tableau: &ButcherTableau,
+        t: f64,
+        h: f64,
+        x: &StateVector,
+        mut inputs: F,
+    ) -> StateVector
+    where
+        F: FnMut(f64, &StateVector) -> Inputs,
+    {
+        let mut next = tableau.step(t, h, x, |ts, xs| {
+            let u = inputs(ts, xs);
+            self.derivative(xs, &u)
+        });
+        normalize_quaternion(&mut next);
+        next
+    }
+
+    /// Medium indicator ζ of the paper's eq. (12): 1 in air, 0 in water. The hull-only model
+    /// computes water dynamics everywhere, so this is 0 until a medium rule is configured.
+    #[inline]
+    pub fn zeta(&self, _x: &StateVector) -> f64 {
+        0.0
+    }
+
+    /// Kinetic energy of the body and the entrained fluid, ½ νᵀ M ν, J (Fossen 2021, eq. 6.3).
+    pub fn kinetic_energy(&self, x: &StateVector) -> f64 {
+        let nu = nu_of(x);
+        0.5 * nu.dot(&(self.hull.mass_matrix() * nu))
+    }
+}
