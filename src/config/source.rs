@@ -257,7 +257,7 @@ mod tests {
 
     #[test]
     fn rejects_nan_and_infinity_by_key() {
-        #[derive(serde::Deserialize)]
+        #[derive(Debug, serde::Deserialize)]
         #[allow(dead_code)]
         struct T {
             a: [f64; 2],

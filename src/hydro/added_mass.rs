@@ -113,13 +113,14 @@ mod tests {
 
     #[test]
     fn munk_moment_of_a_slender_body() {
-        // Slender body: Y_v̇ > X_u̇. Moving forward with a small sway velocity, C_A gives the
-        // yaw moment N = (Y_v̇ - X_u̇) u v (Fossen 2021, §6.3), which turns the body broadside.
+        // Slender body: m22 = -Y_v̇ > m11 = -X_u̇. Moving forward with a small sway velocity to
+        // starboard, C_A gives the Munk yaw moment N = -(m22 - m11) u v (Fossen 2021, §6.3):
+        // negative, nose further to port, away from the velocity: the body turns broadside.
         let m_a = Matrix6::from_diagonal(&Vector6::new(0.5, 8.0, 8.0, 0.0, 0.25, 0.25));
         let am = AddedMass::new(m_a, true);
         let (u, v) = (2.0, 0.1);
         let cnu = am.coriolis_wrench(&Vector6::new(u, v, 0.0, 0.0, 0.0, 0.0));
         // C_A ν enters with a minus sign: the applied moment is -cnu[5].
-        assert_relative_eq!(-cnu[5], (8.0 - 0.5) * u * v, epsilon = 1e-12);
+        assert_relative_eq!(-cnu[5], -(8.0 - 0.5) * u * v, epsilon = 1e-12);
     }
 }

@@ -98,10 +98,11 @@ mod tests {
     fn level_body_feels_net_weight_only() {
         let r = Restoring::new(77.0, 78.0, Vector3::zeros(), Vector3::new(0.0, 0.0, -0.02));
         let g = r.g(&Matrix3::identity());
-        // g is on the left of M ν̇ + … + g = τ: g_z = W - B = -1 N means a net upward force.
+        // g is on the left of M ν̇ + … + g = τ: g_z = -(W - B) = +1 N, so the applied net force
+        // -g_z = -1 N points up (z is down).
         assert_relative_eq!(
             g,
-            Vector6::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0),
+            Vector6::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
             epsilon = 1e-14
         );
     }

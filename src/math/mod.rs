@@ -1,13 +1,16 @@
-//! Kinematics: the skew-symmetric matrix S(a), unit-quaternion attitude and its ZYX Euler
-//! angles, the rotation matrix R_nb, the kinematic Jacobian J(η) and the smallest signed angle.
+//! Kinematics and lookup tables: the skew-symmetric matrix S(a), unit-quaternion attitude and its ZYX Euler
+//! angles, the rotation matrix R_nb, the kinematic Jacobian J(η) the smallest signed angle, and the 1-D [`Table`]s that hold
+//! coefficient, thrust and torque curves.
 //!
 //! Conventions (Fossen 2021, ch. 2): the world frame {n} is NED, the body frame {b} is FRD, and
 //! `R_nb` maps body coordinates to NED, `v_n = R_nb v_b`. Euler angles are the ZYX (yaw-pitch-roll)
 //! sequence: `R_nb = R_z(ψ) R_y(θ) R_x(φ)`.
 
 mod rotation;
+mod table;
 
 pub use rotation::{Attitude, EulerZyx, j_euler, j_quaternion, quaternion_rate, ssa, t_euler};
+pub use table::{Cursor, Extrapolation, Table, XColumn};
 pub(crate) use rotation::{down_in_body, rotation_from_wxyz};
 
 use nalgebra::{Matrix3, Vector3};

@@ -1,0 +1,352 @@
+//! One-dimensional lookup tables read from CSV: linear interpolation, an explicit
+//! extrapolation policy, O(1) lookup on uniform grids and binary search otherwise, and no
+//! allocation per lookup.
+
+use crate::config::ConfigError;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// What a table returns outside its breakpoints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Extrapolation {
+    /// Hold the end values.
+    Clamp,
+    /// Continue the first or last segment's line (Simulink's "linear extrapolation").
+    Linear,
+}
+
+/// A column accepted as the table's x, with the factor converting its unit to SI
+/// (for example `("alpha_deg", π/180)` or `("alpha_rad", 1.0)`).
+#[derive(Debug, Clone, Copy)]
+pub struct XColumn<'a> {
+    /// Header name, with unit suffix.
+    pub name: &'a str,
+    /// Multiplier to SI.
+    pub to_si: f64,
+}
+
+/// Where x falls in a table: segment index and the fraction along it (outside [0, 1] when
+/// extrapolating linearly). Obtained from [`Table::locate`] and reused for every column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cursor {
+    i: usize,
+    s: f64,
+}
+
+/// A table y_k(x) of one or more columns over strictly increasing x (at least 2 rows, every
+/// value finite). Stored row-major; x in SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    source: PathBuf,
+    x_name: String,
+    columns: Vec<String>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    uniform: Option<(f64, f64)>,
+    extrapolation: Extrapolation,
+}
+
+impl Table {
+    /// Builds a table from columns in memory. `source` names it in messages.
+    pub fn from_columns(
+        source: &Path,
+        x_name: &str,
+        x: Vec<f64>,
+        columns: Vec<(String, Vec<f64>)>,
+        extrapolation: Extrapolation,
+    ) -> Result<Self, ConfigError> {
+        let err = |line: Option<usize>, message: String| ConfigError::Table {
+            path: source.to_path_buf(),
+            line,
+            message,
+        };
+        if x.len() < 2 {
+            return Err(err(None, format!("needs at least 2 data rows, got {}", x.len())));
+        }
+        for (k, w) in x.windows(2).enumerate() {
+            if !(w[1] > w[0]) {
+                // Data row k+1 (0-based) is at line k + 3 when the header is line 1 and there
+                // are no comments; callers with line numbers check before this.
+                return Err(err(
+                    None,
+                    format!(
+                        "column {x_name} must be strictly increasing: row {} has {} after {}",
+                        k + 2,
+                        w[1],
+                        w[0]
+                    ),
+                ));
+            }
+        }
+        let n = x.len();
+        let ncols = columns.len();
+        let mut y = vec![0.0; n * ncols];
+        for (c, (name, col)) in columns.iter().enumerate() {
+            if col.len() != n {
+                return Err(err(None, format!("column {name} has {} values, expected {n}", col.len())));
+            }
+            for (r, v) in col.iter().enumerate() {
+                y[r * ncols + c] = *v;
+            }
+        }
+        if let Some(v) = x.iter().chain(y.iter()).find(|v| !v.is_finite()) {
+            return Err(err(None, format!("every value must be finite, got {v}")));
+        }
+        let dx = x[1] - x[0];
+        // A grid counts as uniform when every spacing matches the first to 1e-9 relative:
+        // breakpoints typed as decimals (0.1, 0.2, ...) differ from exact multiples by ~1e-16.
+        let uniform = x
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - dx).abs() <= 1e-9 * dx)
+            .then_some((x[0], 1.0 / dx));
+        Ok(Self {
+            source: source.to_path_buf(),
+            x_name: x_name.to_string(),
+            columns: columns.into_iter().map(|(n, _)| n).collect(),
+            x,
+            y,
+            uniform,
+            extrapolation,
+        })
+    }
+
+    /// Reads a CSV table whose header names the columns with units. `x` lists the accepted x
+    /// columns (the first present is used, converted to SI); `y` the required value columns
+    /// (returned in that order; other columns are ignored). Lines starting with `#` are
+    /// comments. Errors name the file, the line and the column.
+    pub fn from_csv(path: &Path, x: &[XColumn<'_>], y: &[&str], extrapolation: Extrapolation) -> Result<Self, ConfigError> {
+        let err = |line: Option<u64>, message: String| ConfigError::Table {
+            path: path.to_path_buf(),
+            line: line.map(|l| l as usize),
+            message,
+        };
+        let file = std::fs::File::open(path).map_err(|source| ConfigError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut rdr = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .trim(csv::Trim::All)
+            .has_headers(true)
+            .from_reader(file);
+        let header = rdr
+            .headers()
+            .map_err(|e| err(e.position().map(|p| p.line()), format!("cannot read the header: {e}")))?
+            .clone();
+        let header_line = header.position().map_or(1, |p| p.line());
+        let want = || {
+            let xs: Vec<&str> = x.iter().map(|c| c.name).collect();
+            format!("{} and {}", xs.join(" or "), y.join(", "))
+        };
+        if header.is_empty() || header.iter().all(|h| h.is_empty()) {
+            return Err(err(Some(1), format!("empty table: expected a header naming {}", want())));
+        }
+        let found = header.iter().collect::<Vec<_>>().join(",");
+        let (x_idx, x_col) = x
+            .iter()
+            .find_map(|c| header.iter().position(|h| h == c.name).map(|i| (i, *c)))
+            .ok_or_else(|| err(Some(header_line), format!("header must name columns {}, got {found}", want())))?;
+        let mut y_idx = Vec::with_capacity(y.len());
+        for name in y {
+            let i = header
+                .iter()
+                .position(|h| h == *name)
+                .ok_or_else(|| err(Some(header_line), format!("header must name columns {}, got {found}", want())))?;
+            y_idx.push(i);
+        }
+        let mut xs = Vec::new();
+        let mut cols: Vec<Vec<f64>> = vec![Vec::new(); y.len()];
+        for rec in rdr.records() {
+            let rec = rec.map_err(|e| err(e.position().map(|p| p.line()), format!("malformed row: {e}")))?;
+            let line = rec.position().map(|p| p.line());
+            let parse = |idx: usize, name: &str| -> Result<f64, ConfigError> {
+                let raw = rec.get(idx).unwrap_or("");
+                match raw.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    _ => Err(err(line, format!("column {name}: expected a finite number, got {raw:?}"))),
+                }
+            };
+            let xv = parse(x_idx, x_col.name)? * x_col.to_si;
+            if let Some(&prev) = xs.last() {
+                if !(xv > prev) {
+                    return Err(err(
+                        line,
+                        format!(
+                            "column {}: must be strictly increasing, got {} after {}",
+                            x_col.name,
+                            xv / x_col.to_si,
+                            prev / x_col.to_si
+                        ),
+                    ));
+                }
+            }
+            xs.push(xv);
+            for (k, (&i, name)) in y_idx.iter().zip(y).enumerate() {
+                cols[k].push(parse(i, name)?);
+            }
+        }
+        if xs.len() < 2 {
+            return Err(err(None, format!("needs at least 2 data rows, got {}", xs.len())));
+        }
+        let columns = y.iter().map(|s| s.to_string()).zip(cols).collect();
+        Self::from_columns(path, x_col.name, xs, columns, extrapolation)
+    }
+
+    /// The file the table came from.
+    pub fn source(&self) -> &Path {
+        &self.source
+    }
+
+    /// Name of the x column as written in the file (its values are stored in SI).
+    pub fn x_name(&self) -> &str {
+        &self.x_name
+    }
+
+    /// Names of the value columns, in lookup order.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Breakpoints, SI.
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// Whether lookups use the O(1) uniform-grid path.
+    pub fn is_uniform(&self) -> bool {
+        self.uniform.is_some()
+    }
+
+    /// The extrapolation policy.
+    pub fn extrapolation(&self) -> Extrapolation {
+        self.extrapolation
+    }
+
+    /// Finds the segment for `x` (SI): O(1) on a uniform grid, binary search otherwise.
+    #[inline]
+    pub fn locate(&self, x: f64) -> Cursor {
+        let n = self.x.len();
+        let i = match self.uniform {
+            Some((x0, inv_dx)) => {
+                let f = (x - x0) * inv_dx;
+                // `as usize` saturates negatives and NaN to 0; the min keeps the last segment.
+                (f.floor().max(0.0) as usize).min(n - 2)
+            }
+            None => self.x.partition_point(|&xi| xi <= x).saturating_sub(1).min(n - 2),
+        };
+        let (x0, x1) = (self.x[i], self.x[i + 1]);
+        let mut s = (x - x0) / (x1 - x0);
+        if self.extrapolation == Extrapolation::Clamp {
+            s = s.clamp(0.0, 1.0);
+        }
+        Cursor { i, s }
+    }
+
+    /// Column `col` at a located x.
+    #[inline]
+    pub fn value(&self, c: Cursor, col: usize) -> f64 {
+        let nc = self.columns.len();
+        let y0 = self.y[c.i * nc + col];
+        let y1 = self.y[(c.i + 1) * nc + col];
+        y0 + (y1 - y0) * c.s
+    }
+
+    /// Column `col` at `x` (SI).
+    #[inline]
+    pub fn eval(&self, col: usize, x: f64) -> f64 {
+        self.value(self.locate(x), col)
+    }
+
+    /// The smallest and largest values of column `col`.
+    pub fn range(&self, col: usize) -> (f64, f64) {
+        let nc = self.columns.len();
+        self.y
+            .iter()
+            .skip(col)
+            .step_by(nc)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use std::io::Write;
+
+    fn write(text: &str) -> tempfile::NamedTempFile {
+        let mut f = tempfile::NamedTempFile::new().unwrap();
+        f.write_all(text.as_bytes()).unwrap();
+        f
+    }
+
+    const DEG: XColumn<'static> = XColumn {
+        name: "alpha_deg",
+        to_si: std::f64::consts::PI / 180.0,
+    };
+    const RAD: XColumn<'static> = XColumn {
+        name: "alpha_rad",
+        to_si: 1.0,
+    };
+
+    #[test]
+    fn interpolates_with_units_and_policies() {
+        let f = write("# comment\nalpha_deg,cl,cd\n0,0,1\n10,1,2\n20,1.5,4\n");
+        let t = Table::from_csv(f.path(), &[DEG, RAD], &["cd", "cl"], Extrapolation::Clamp).unwrap();
+        assert!(t.is_uniform());
+        let x = 5f64.to_radians();
+        assert_relative_eq!(t.eval(0, x), 1.5, epsilon = 1e-12);
+        assert_relative_eq!(t.eval(1, x), 0.5, epsilon = 1e-12);
+        assert_eq!(t.eval(1, 1.0), 1.5); // beyond 20°: held
+        assert_eq!(t.eval(1, -1.0), 0.0);
+        let t = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Linear).unwrap();
+        assert_relative_eq!(t.eval(0, 30f64.to_radians()), 2.0, epsilon = 1e-12);
+        assert_relative_eq!(t.eval(0, -10f64.to_radians()), -1.0, epsilon = 1e-12);
+    }
+
+    /// Reference interpolation by scanning every segment (linear extrapolation).
+    fn brute(x: &[f64], y: &[f64], q: f64) -> f64 {
+        let n = x.len();
+        let i = (0..n - 1).rev().find(|&i| x[i] <= q).unwrap_or(0);
+        y[i] + (y[i + 1] - y[i]) * (q - x[i]) / (x[i + 1] - x[i])
+    }
+
+    #[test]
+    fn uniform_and_binary_search_paths_match_brute_force() {
+        let xs: Vec<f64> = (0..50).map(|i| i as f64 * 0.1).collect();
+        let mut xn = xs.clone();
+        xn[10] += 0.01; // breaks uniformity
+        for grid in [xs, xn] {
+            let ys: Vec<f64> = grid.iter().map(|x| x * x).collect();
+            let t = Table::from_columns(Path::new("t"), "x", grid.clone(), vec![("y".into(), ys.clone())], Extrapolation::Linear)
+                .unwrap();
+            for k in 0..400 {
+                let q = -0.5 + k as f64 * 0.0137;
+                assert_relative_eq!(t.eval(0, q), brute(&grid, &ys, q), epsilon = 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn errors_name_file_line_and_column() {
+        let f = write("alpha_deg,cl,cd\n0,0,1\n10,x,2\n");
+        let e = Table::from_csv(f.path(), &[DEG], &["cl", "cd"], Extrapolation::Clamp).unwrap_err().to_string();
+        assert!(e.contains(":3: column cl: expected a finite number, got \"x\""), "{e}");
+        let f = write("alpha_deg,cl,cd\n0,0,1\n10,1,2\n5,1,1\n");
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
+        assert!(e.contains(":4: column alpha_deg: must be strictly increasing, got 5 after 10"), "{e}");
+        let f = write("a,b\n0,1\n1,2\n");
+        let e = Table::from_csv(f.path(), &[DEG, RAD], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
+        assert!(e.contains(":1: header must name columns alpha_deg or alpha_rad and cl, got a,b"), "{e}");
+        let f = write("alpha_deg,cl\n0,1\n");
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
+        assert!(e.contains("at least 2 data rows, got 1"), "{e}");
+        let f = write("");
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
+        assert!(e.contains("empty table"), "{e}");
+        let f = write("alpha_deg,cl\n0,1\n1,inf\n");
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
+        assert!(e.contains(":3: column cl: expected a finite number"), "{e}");
+    }
+}
