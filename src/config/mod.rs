@@ -1,12 +1,14 @@
 //! Input files: serde structs that mirror the TOML exactly (`deny_unknown_fields`, unit-suffixed
 //! keys), and validation into the runtime types. After validation the physics never checks again.
 
+mod actuators;
 mod error;
 mod matrix;
 mod scenario;
 mod source;
 mod vehicle;
 
+pub use actuators::{ControlSurfaceConfig, ThrusterConfig};
 pub use error::ConfigError;
 pub use matrix::SquareMatrix;
 pub use scenario::{

@@ -1,13 +1,15 @@
-//! The vehicle: environment, hull force terms and (in later layers) actuators, with the state
+//! The vehicle: environment, hull force terms and actuators, with the state
 //! derivative ẋ = f(t, x, inputs).
 
 mod state;
 
 pub use state::{
-    IDX_POS, IDX_QUAT, IDX_RATE, IDX_VEL, STATE_DIM, State, StateVector, normalize_quaternion,
+    AUX_DIM, IDX_AUX, IDX_POS, IDX_QUAT, IDX_RATE, IDX_VEL, STATE_DIM, State, StateVector,
+    normalize_quaternion,
 };
 pub(crate) use state::{nu_of, quaternion_of};
 
+use crate::actuators::{ControlSurface, MAX_SURFACES, MAX_THRUSTERS, Thruster};
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::integrator::ButcherTableau;
 use crate::math::{quaternion_rate, rotation_from_wxyz};
@@ -141,7 +143,8 @@ impl Hull {
 }
 
 /// Everything applied to the vehicle from outside the state, held constant over a step or
-/// evaluated at stage times (see `crate::scenario`).
+/// evaluated at stage times (see `crate::scenario`). Fixed-size and `Copy`: building inputs in
+/// the hot loop allocates nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Inputs {
     /// External wrench in {b} about o_b: [X, Y, Z, K, M, N] in N and N·m.
@@ -149,24 +152,75 @@ pub struct Inputs {
     /// External wrench in NED: force at o_b and moment about o_b, N and N·m (rotated into {b}
     /// inside the derivative).
     pub wrench_n: Vector6<f64>,
+    /// Commanded deflection of each control surface, in the vehicle's order, rad (limited to
+    /// each surface's range inside the derivative).
+    pub surfaces_rad: [f64; MAX_SURFACES],
+    /// Command of each thruster, in the vehicle's order, V (limited to ±V_max).
+    pub thrusters_v: [f64; MAX_THRUSTERS],
 }
 
-/// A vehicle: its name, environment and hull.
+/// The wrenches acting on the vehicle at one state, term by term ({b}, about o_b, N and N·m).
+/// Computed by [`Vehicle::loads`] for output and tests; the derivative sums the same terms.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Loads {
+    /// -C_RB(ν)ν - C_A(ν)ν.
+    pub coriolis: Vector6<f64>,
+    /// -D(ν)ν.
+    pub damping: Vector6<f64>,
+    /// -g(η).
+    pub restoring: Vector6<f64>,
+    /// Each control surface's wrench.
+    pub surfaces: [Vector6<f64>; MAX_SURFACES],
+    /// Each thruster's wrench.
+    pub thrusters: [Vector6<f64>; MAX_THRUSTERS],
+    /// The external wrench rotated into {b}.
+    pub external: Vector6<f64>,
+}
+
+impl Loads {
+    /// Sum of every term: τ_total on the right of M ν̇ = τ_total.
+    pub fn total(&self) -> Vector6<f64> {
+        self.coriolis
+            + self.damping
+            + self.restoring
+            + self.external
+            + self.surfaces.iter().sum::<Vector6<f64>>()
+            + self.thrusters.iter().sum::<Vector6<f64>>()
+    }
+}
+
+/// A vehicle: its name, environment, hull and actuators.
 #[derive(Debug, Clone)]
 pub struct Vehicle {
     name: String,
     environment: Environment,
     hull: Hull,
+    surfaces: Vec<ControlSurface>,
+    thrusters: Vec<Thruster>,
 }
 
 impl Vehicle {
-    /// Assembles a vehicle.
+    /// Assembles a vehicle without actuators.
     pub fn new(name: impl Into<String>, environment: Environment, hull: Hull) -> Self {
         Self {
             name: name.into(),
             environment,
             hull,
+            surfaces: Vec::new(),
+            thrusters: Vec::new(),
         }
+    }
+
+    /// Adds control surfaces and thrusters (at most [`MAX_SURFACES`] and [`MAX_THRUSTERS`];
+    /// extra entries are a programming error and are dropped with a debug assertion; the config
+    /// layer reports them as input errors first).
+    pub fn with_actuators(mut self, mut surfaces: Vec<ControlSurface>, mut thrusters: Vec<Thruster>) -> Self {
+        debug_assert!(surfaces.len() <= MAX_SURFACES && thrusters.len() <= MAX_THRUSTERS);
+        surfaces.truncate(MAX_SURFACES);
+        thrusters.truncate(MAX_THRUSTERS);
+        self.surfaces = surfaces;
+        self.thrusters = thrusters;
+        self
     }
 
     /// The vehicle's name.
@@ -184,28 +238,95 @@ impl Vehicle {
         &self.hull
     }
 
+    /// The control surfaces, in input order.
+    pub fn surfaces(&self) -> &[ControlSurface] {
+        &self.surfaces
+    }
+
+    /// The thrusters, in input order.
+    pub fn thrusters(&self) -> &[Thruster] {
+        &self.thrusters
+    }
+
+    /// Index of the state slot holding thruster k's applied voltage (used when it has a lag).
+    #[inline]
+    pub fn thruster_state_index(k: usize) -> usize {
+        IDX_AUX + k
+    }
+
+    /// The voltage thruster k applies: the lagged state when it has a time constant, else the
+    /// limited command.
+    #[inline]
+    pub fn thruster_voltage(&self, k: usize, x: &StateVector, inputs: &Inputs) -> f64 {
+        let th = &self.thrusters[k];
+        if th.time_constant_s() > 0.0 {
+            x[Self::thruster_state_index(k)]
+        } else {
+            th.clamp(inputs.thrusters_v[k])
+        }
+    }
+
+    /// Every wrench term at state `x` with `inputs`.
+    pub fn loads(&self, x: &StateVector, inputs: &Inputs) -> Loads {
+        let r_nb = rotation_from_wxyz(quaternion_of(x));
+        let nu = nu_of(x);
+        let mut loads = Loads {
+            coriolis: -(self.hull.rigid_body().coriolis_wrench(&nu) + self.hull.added_mass().coriolis_wrench(&nu)),
+            damping: -self.hull.damping().wrench(&nu),
+            restoring: -self.hull.restoring().g(&r_nb),
+            external: self.external_wrench(&r_nb, inputs),
+            ..Loads::default()
+        };
+        let (v, w) = split(&nu);
+        let rho = self.environment.water_density_kg_m3;
+        for (k, s) in self.surfaces.iter().enumerate() {
+            loads.surfaces[k] = s.wrench(s.clamp(inputs.surfaces_rad[k]), &v, &w, rho);
+        }
+        for (k, t) in self.thrusters.iter().enumerate() {
+            loads.thrusters[k] = t.wrench(self.thruster_voltage(k, x, inputs));
+        }
+        loads
+    }
+
+    #[inline]
+    fn external_wrench(&self, r_nb: &Matrix3<f64>, inputs: &Inputs) -> Vector6<f64> {
+        let r_bn = r_nb.transpose();
+        let f_b = r_bn * inputs.wrench_n.fixed_rows::<3>(0);
+        let m_b = r_bn * inputs.wrench_n.fixed_rows::<3>(3);
+        inputs.wrench_b + Vector6::new(f_b.x, f_b.y, f_b.z, m_b.x, m_b.y, m_b.z)
+    }
+
     /// The state derivative ẋ = f(x, inputs): pure, allocation-free.
     ///
     /// ```text
     /// ṗ_n = R_nb(q) v_b                     (Fossen 2021, eq. 2.83)
     /// q̇   = T_q(q) ω_b
-    /// ν̇   = M⁻¹ (τ - C(ν)ν - D(ν)ν - g(η)),   τ = τ_ext,b + [R_nbᵀ f_ext,n ; R_nbᵀ m_ext,n]
+    /// ν̇   = M⁻¹ (τ - C(ν)ν - D(ν)ν - g(η))                      paper eq. (1)
+    /// τ   = Σ τ_surface + Σ τ_thruster + τ_ext,b + [R_nbᵀ f_ext,n ; R_nbᵀ m_ext,n]    paper eq. (10)
+    /// V̇_k = (V_cmd,k - V_k) / T_m,k         for each thruster with a motor lag
     /// ```
     #[inline]
     pub fn derivative(&self, x: &StateVector, inputs: &Inputs) -> StateVector {
         let q = quaternion_of(x);
         let r_nb = rotation_from_wxyz(q);
         let nu = nu_of(x);
-        let v_b = Vector3::new(nu[0], nu[1], nu[2]);
-        let omega_b = Vector3::new(nu[3], nu[4], nu[5]);
-        let r_bn = r_nb.transpose();
-        let f_b = r_bn * inputs.wrench_n.fixed_rows::<3>(0);
-        let m_b = r_bn * inputs.wrench_n.fixed_rows::<3>(3);
-        let tau = inputs.wrench_b + Vector6::new(f_b.x, f_b.y, f_b.z, m_b.x, m_b.y, m_b.z);
+        let (v_b, omega_b) = split(&nu);
+        let mut tau = self.external_wrench(&r_nb, inputs);
+        let rho = self.environment.water_density_kg_m3;
+        for (k, s) in self.surfaces.iter().enumerate() {
+            tau += s.wrench(s.clamp(inputs.surfaces_rad[k]), &v_b, &omega_b, rho);
+        }
+        let mut dx = StateVector::zeros();
+        for (k, t) in self.thrusters.iter().enumerate() {
+            tau += t.wrench(self.thruster_voltage(k, x, inputs));
+            if t.time_constant_s() > 0.0 {
+                let i = Self::thruster_state_index(k);
+                dx[i] = (t.clamp(inputs.thrusters_v[k]) - x[i]) / t.time_constant_s();
+            }
+        }
         let nu_dot = self.hull.acceleration(&r_nb, &nu, &tau);
         let p_dot = r_nb * v_b;
         let q_dot = quaternion_rate(q) * omega_b;
-        let mut dx = StateVector::zeros();
         dx.fixed_rows_mut::<3>(IDX_POS).copy_from(&p_dot);
         dx.fixed_rows_mut::<4>(IDX_QUAT).copy_from(&q_dot);
         dx.fixed_rows_mut::<6>(IDX_VEL).copy_from(&nu_dot);
@@ -215,14 +336,7 @@ impl Vehicle {
     /// One integrator step of size `h` from `(t, x)`, with `inputs(t_stage, x_stage)` giving the
     /// inputs at each stage; the quaternion is renormalised afterwards.
     #[inline]
-    pub fn step<F>(
-        &self,
-        tableau: &ButcherTableau,
-        t: f64,
-        h: f64,
-        x: &StateVector,
-        mut inputs: F,
-    ) -> StateVector
+    pub fn step<F>(&self, tableau: &ButcherTableau, t: f64, h: f64, x: &StateVector, mut inputs: F) -> StateVector
     where
         F: FnMut(f64, &StateVector) -> Inputs,
     {
@@ -246,4 +360,9 @@ impl Vehicle {
         let nu = nu_of(x);
         0.5 * nu.dot(&(self.hull.mass_matrix() * nu))
     }
+}
+
+#[inline]
+fn split(nu: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    (Vector3::new(nu[0], nu[1], nu[2]), Vector3::new(nu[3], nu[4], nu[5]))
 }

@@ -3,15 +3,23 @@
 use crate::math::{Attitude, EulerZyx};
 use nalgebra::{SVector, Vector3, Vector6};
 
-/// Length of the integrated state vector.
-pub const STATE_DIM: usize = 13;
+/// Number of auxiliary continuous states (actuator lags, controller memory) after the
+/// rigid-body states. Slot k of the auxiliary block holds thruster k's applied voltage
+/// (k < 4); later slots are reserved for rotor speeds and controller states.
+pub const AUX_DIM: usize = 12;
+
+/// Index of the first auxiliary state.
+pub const IDX_AUX: usize = 13;
+
+/// Length of the integrated state vector: 13 rigid-body states plus [`AUX_DIM`].
+pub const STATE_DIM: usize = IDX_AUX + AUX_DIM;
 
 /// The integrated state as a flat vector, laid out as
 ///
 /// ```text
-/// index  0  1  2 | 3  4  5  6  | 7  8  9 | 10 11 12
-///        x  y  z | qw qx qy qz | u  v  w | p  q  r
-///        p_n (NED, m) | q_nb | v_b (FRD, m/s) | ω_b (FRD, rad/s)
+/// index  0  1  2 | 3  4  5  6  | 7  8  9 | 10 11 12 | 13 ... 24
+///        x  y  z | qw qx qy qz | u  v  w | p  q  r  | auxiliary
+///        p_n (NED, m) | q_nb | v_b (FRD, m/s) | ω_b (FRD, rad/s) | actuator and controller states
 /// ```
 pub type StateVector = SVector<f64, STATE_DIM>;
 
@@ -25,6 +33,7 @@ pub const IDX_VEL: usize = 7;
 pub const IDX_RATE: usize = 10;
 
 /// The rigid-body state with named fields. SI units; position in NED, velocities in FRD.
+/// Converting to a [`StateVector`] sets the auxiliary states to zero (actuators at rest).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct State {
     /// Position of the body origin in NED, m (z positive down: depth).

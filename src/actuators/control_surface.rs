@@ -1,0 +1,299 @@
+//! A control surface (rudder or flap) as a flat plate with tabulated lift and drag
+//! coefficients: the paper's eq. (2)-(9) written in 3-D.
+
+use crate::math::Table;
+use nalgebra::{Rotation3, Unit, Vector3, Vector6};
+use serde::Deserialize;
+
+/// What a surface is for; scenarios address surfaces by kind (`rudder`, `flap`) or by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceKind {
+    /// Yaw control (hinge roughly along body z).
+    Rudder,
+    /// Pitch control (hinge roughly along body y).
+    Flap,
+}
+
+impl SurfaceKind {
+    /// The name used in files and CSV columns.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SurfaceKind::Rudder => "rudder",
+            SurfaceKind::Flap => "flap",
+        }
+    }
+}
+
+/// Intermediate quantities of one surface evaluation, for tests, diagnostics and output.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurfaceLoads {
+    /// Speed of the section flow V, m/s.
+    pub speed_m_s: f64,
+    /// Angle of attack α between the flow line and the chord line, in [0, π/2], rad.
+    pub alpha_rad: f64,
+    /// Drag magnitude F_d = ½ρAV²C_D, N.
+    pub drag_n: f64,
+    /// Lift magnitude F_l = ½ρAV²C_L, N.
+    pub lift_n: f64,
+    /// The wrench on the body about o_b, {b}: [F; r × F], N and N·m.
+    pub wrench: Vector6<f64>,
+}
+
+/// A flat control surface hinged about `hinge` (unit vector in {b}), its chord along body x
+/// at zero deflection, loads applied at the centre of pressure `r_cp` (m, {b}).
+///
+/// For a deflection δ the chord is `ĉ = R(ĥ, δ) x̂_b`; the section plane is normal to ĥ.
+/// With the velocity of the centre of pressure through the water
+/// `v_cp = v_b (+ ω_b × r_cp, optional)` and its projection `v_p` on the section plane:
+///
+/// ```text
+/// V = |v_p|,   α = atan2(|v_p·n̂|, |v_p·ĉ|) ∈ [0, π/2]    n̂ = ĥ × ĉ
+/// F_d = ½ ρ A V² C_D(α),  F_l = ½ ρ A V² C_L(α)                        paper eq. (2)
+/// F = -F_d v̂_p + F_l l̂,   l̂ ⟂ v̂_p in the section plane, on the side opposite v_p·n̂
+/// τ = [F ; r_cp × F]
+/// ```
+/// Drag is anti-parallel to the motion; lift is perpendicular, on the side the water pushes
+/// the plate. The table covers α in 0-90° and is used symmetrically for negative angles and
+/// reversed flow (u₀ < 0), which the paper's eq. (5) leaves out. In the planar case (ĥ = -z,
+/// forward flow) this is the paper's eq. (3)-(9), with the lever arms of eq. (9) as the
+/// components of r_cp (see the `planar_case_matches_paper_equations` test).
+#[derive(Debug, Clone)]
+pub struct ControlSurface {
+    name: String,
+    kind: SurfaceKind,
+    area_m2: f64,
+    r_cp_m: Vector3<f64>,
+    hinge: Unit<Vector3<f64>>,
+    coefficients: Table,
+    cl_col: usize,
+    cd_col: usize,
+    limits_rad: (f64, f64),
+    rotational_flow: bool,
+}
+
+impl ControlSurface {
+    /// Builds a surface from checked values: area > 0, unit hinge not parallel to body x,
+    /// a table with x = α (rad) whose columns `cl_col` and `cd_col` hold C_L and C_D, limits
+    /// lo < hi (rad).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        name: impl Into<String>,
+        kind: SurfaceKind,
+        area_m2: f64,
+        r_cp_m: Vector3<f64>,
+        hinge: Unit<Vector3<f64>>,
+        coefficients: Table,
+        (cl_col, cd_col): (usize, usize),
+        limits_rad: (f64, f64),
+        rotational_flow: bool,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            kind,
+            area_m2,
+            r_cp_m,
+            hinge,
+            coefficients,
+            cl_col,
+            cd_col,
+            limits_rad,
+            rotational_flow,
+        }
+    }
+
+    /// The surface's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Rudder or flap.
+    pub fn kind(&self) -> SurfaceKind {
+        self.kind
+    }
+
+    /// Plate area A, m².
+    pub fn area_m2(&self) -> f64 {
+        self.area_m2
+    }
+
+    /// Centre of pressure in {b}, m.
+    pub fn r_cp_m(&self) -> Vector3<f64> {
+        self.r_cp_m
+    }
+
+    /// Hinge axis (unit, {b}); a positive deflection rotates the plate about it by the
+    /// right-hand rule.
+    pub fn hinge(&self) -> Vector3<f64> {
+        self.hinge.into_inner()
+    }
+
+    /// Deflection limits (lo, hi), rad.
+    pub fn limits_rad(&self) -> (f64, f64) {
+        self.limits_rad
+    }
+
+    /// The coefficient table.
+    pub fn coefficients(&self) -> &Table {
+        &self.coefficients
+    }
+
+    /// Clamps a commanded deflection to the limits, rad.
+    #[inline]
+    pub fn clamp(&self, delta_rad: f64) -> f64 {
+        delta_rad.clamp(self.limits_rad.0, self.limits_rad.1)
+    }
+
+    /// Loads for deflection `delta_rad` (already clamped), body velocity `v_b` (m/s), body rate
+    /// `omega_b` (rad/s) and water density `rho` (kg/m³).
+    #[inline]
+    pub fn loads(&self, delta_rad: f64, v_b: &Vector3<f64>, omega_b: &Vector3<f64>, rho: f64) -> SurfaceLoads {
+        let h = self.hinge.into_inner();
+        let mut v = *v_b;
+        if self.rotational_flow {
+            v += omega_b.cross(&self.r_cp_m);
+        }
+        let v_p = v - h * h.dot(&v);
+        let speed2 = v_p.norm_squared();
+        if speed2 == 0.0 {
+            return SurfaceLoads::default();
+        }
+        let speed = speed2.sqrt();
+        let dir = v_p / speed;
+        let chord = Rotation3::from_axis_angle(&self.hinge, delta_rad) * Vector3::x();
+        let normal = h.cross(&chord);
+        let (vc, vn) = (v_p.dot(&chord), v_p.dot(&normal));
+        let alpha = vn.abs().atan2(vc.abs());
+        let c = self.coefficients.locate(alpha);
+        let q = 0.5 * rho * self.area_m2 * speed2;
+        let drag = q * self.coefficients.value(c, self.cd_col);
+        let lift = q * self.coefficients.value(c, self.cl_col);
+        // l̂ ⟂ flow in the section plane, on the side opposite the flow's normal component
+        // (the water pushes the plate that way).
+        let l_raw = h.cross(&dir);
+        let side = l_raw.dot(&normal) * vn;
+        let l_hat = if side > 0.0 { -l_raw } else { l_raw };
+        let f = -drag * dir + lift * l_hat;
+        let m = self.r_cp_m.cross(&f);
+        SurfaceLoads {
+            speed_m_s: speed,
+            alpha_rad: alpha,
+            drag_n: drag,
+            lift_n: lift,
+            wrench: Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z),
+        }
+    }
+
+    /// The wrench alone (the hot-loop entry point).
+    #[inline]
+    pub fn wrench(&self, delta_rad: f64, v_b: &Vector3<f64>, omega_b: &Vector3<f64>, rho: f64) -> Vector6<f64> {
+        self.loads(delta_rad, v_b, omega_b, rho).wrench
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Extrapolation;
+    use approx::assert_relative_eq;
+    use std::path::Path;
+
+    /// A flat-plate-like table: C_L = 1.7 sin α cos α·(…), C_D = 0.02 + 1.7 sin² α.
+    fn table() -> Table {
+        let alpha: Vec<f64> = (0..=90).map(|d| (d as f64).to_radians()).collect();
+        let cl = alpha.iter().map(|a| 1.7 * a.sin() * a.cos()).collect();
+        let cd = alpha.iter().map(|a| 0.02 + 1.7 * a.sin() * a.sin()).collect();
+        Table::from_columns(Path::new("t"), "alpha_rad", alpha, vec![("cl".into(), cl), ("cd".into(), cd)], Extrapolation::Clamp)
+            .unwrap()
+    }
+
+    fn rudder(r: Vector3<f64>, rotational_flow: bool) -> ControlSurface {
+        ControlSurface::new(
+            "rudder",
+            SurfaceKind::Rudder,
+            0.01,
+            r,
+            Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0)),
+            table(),
+            (0, 1),
+            (-0.6, 0.6),
+            rotational_flow,
+        )
+    }
+
+    #[test]
+    fn planar_case_matches_paper_equations() {
+        // Paper eq. (3)-(9) for u0, v0 > 0, with the lever arms r_x (CP x), r_z (CP z).
+        let (rx, rz) = (-0.3, 0.06);
+        let s = rudder(Vector3::new(rx, 0.0, rz), false);
+        let rho = 1000.0;
+        for (u, v, delta_deg) in [(2.0, 0.05, 15.0), (1.5, -0.1, 20.0), (1.0, 0.0, 5.0)] {
+            let d = f64::to_radians(delta_deg);
+            let u0 = u * d.cos() - v * d.sin(); // eq. (3)
+            let v0 = u * d.sin() + v * d.cos(); // eq. (4)
+            assert!(u0 > 0.0 && v0 > 0.0);
+            let alpha = (v0 / u0).atan(); // eq. (5) with the arguments in atan2 order
+            let beta = v.atan2(u); // eq. (7), the flow angle
+            let q = 0.5 * rho * 0.01 * (u * u + v * v);
+            let t = table();
+            let (fd, fl) = (q * t.eval(1, alpha), q * t.eval(0, alpha)); // eq. (2)
+            let fx = -beta.cos() * fd + beta.sin() * fl; // eq. (8)
+            let fy = -beta.sin() * fd - beta.cos() * fl;
+            let expected = Vector6::new(fx, fy, 0.0, -fy * rz, fx * rz, fy * rx); // eq. (9), a = 0
+            let got = s.loads(d, &Vector3::new(u, v, 0.0), &Vector3::zeros(), rho);
+            assert_relative_eq!(got.alpha_rad, alpha, epsilon = 1e-12);
+            assert_relative_eq!(got.wrench, expected, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn zero_angle_of_attack_gives_pure_drag() {
+        let s = rudder(Vector3::new(-0.3, 0.0, 0.0), false);
+        let l = s.loads(0.0, &Vector3::new(2.0, 0.0, 0.0), &Vector3::zeros(), 1000.0);
+        assert_eq!(l.alpha_rad, 0.0);
+        assert_eq!(l.lift_n, 0.0);
+        assert_relative_eq!(l.wrench[0], -0.5 * 1000.0 * 0.01 * 4.0 * 0.02, epsilon = 1e-12);
+        assert_eq!((l.wrench[1], l.wrench[2]), (0.0, 0.0));
+    }
+
+    #[test]
+    fn lift_changes_sign_with_deflection_and_drag_opposes_flow() {
+        let s = rudder(Vector3::new(-0.3, 0.0, 0.1), true);
+        let v = Vector3::new(1.5, 0.2, -0.1);
+        let w = Vector3::new(0.1, -0.2, 0.3);
+        let plus = s.loads(0.3, &v, &w, 1000.0);
+        let minus = s.loads(-0.3, &v.component_mul(&Vector3::new(1.0, -1.0, 1.0)), &w.component_mul(&Vector3::new(-1.0, 1.0, -1.0)), 1000.0);
+        // Mirror image in the x-z plane: the side force flips, the drag does not.
+        assert_relative_eq!(plus.wrench[1], -minus.wrench[1], epsilon = 1e-12);
+        assert_relative_eq!(plus.wrench[0], minus.wrench[0], epsilon = 1e-12);
+        let a = s.loads(0.2, &Vector3::new(2.0, 0.0, 0.0), &Vector3::zeros(), 1000.0);
+        let b = s.loads(-0.2, &Vector3::new(2.0, 0.0, 0.0), &Vector3::zeros(), 1000.0);
+        assert!(a.wrench[1] < 0.0 && b.wrench[1] > 0.0, "{a:?} {b:?}");
+        // Drag opposes the motion of the centre of pressure: the force does negative work on it,
+        // for any deflection and flow direction including reversed flow.
+        for k in 0..72 {
+            let ang = (k as f64 * 5.0).to_radians();
+            let v = Vector3::new(1.2 * ang.cos(), 1.2 * ang.sin(), 0.3);
+            for delta in [-0.5, -0.1, 0.0, 0.25, 0.6] {
+                let l = s.loads(delta, &v, &w, 1000.0);
+                let v_cp = v + w.cross(&s.r_cp_m());
+                let v_p = v_cp - s.hinge() * s.hinge().dot(&v_cp);
+                let f = Vector3::new(l.wrench[0], l.wrench[1], l.wrench[2]);
+                let along = f.dot(&v_p.normalize());
+                assert_relative_eq!(along, -l.drag_n, epsilon = 1e-9);
+                assert!(l.alpha_rad >= 0.0 && l.alpha_rad <= std::f64::consts::FRAC_PI_2 + 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn rotational_flow_adds_yaw_damping() {
+        // A tail rudder at zero deflection, yawing in place: ω × r gives a sway flow at the tail
+        // whose lift opposes the rotation.
+        let s = rudder(Vector3::new(-0.4, 0.0, 0.0), true);
+        let l = s.loads(0.0, &Vector3::new(1.0, 0.0, 0.0), &Vector3::new(0.0, 0.0, 0.5), 1000.0);
+        assert!(l.wrench[5] < 0.0, "{l:?}");
+        let off = rudder(Vector3::new(-0.4, 0.0, 0.0), false);
+        assert_eq!(off.loads(0.0, &Vector3::new(1.0, 0.0, 0.0), &Vector3::new(0.0, 0.0, 0.5), 1000.0).wrench[5], 0.0);
+    }
+}

@@ -1,0 +1,138 @@
+//! A propeller thruster driven by a voltage command.
+
+use crate::math::Table;
+use nalgebra::{Unit, Vector3, Vector6};
+
+/// A thruster at `r_m` (m, {b}) pushing along the unit axis `d̂` ({b}). Thrust T(V) and the
+/// reaction torque Q(V) about the axis come from a table over the command voltage V:
+///
+/// ```text
+/// F = T(V) d̂,   τ = [F ; r × F + Q(V) d̂]          paper §3.2: "thrust and torque versus input voltage"
+/// ```
+/// The command is limited to the symmetric range [-V_max, V_max]; a command may also be given as
+/// a fraction of V_max (the paper's "75 % of maximum thrust" is 0.75·16 V = 12 V). With a time
+/// constant T_m > 0 the applied voltage follows the command through a first-order lag
+/// `V̇ = (V_cmd - V)/T_m`, integrated as a state; with T_m = 0 it follows immediately.
+/// Acts only when submerged.
+#[derive(Debug, Clone)]
+pub struct Thruster {
+    name: String,
+    r_m: Vector3<f64>,
+    axis: Unit<Vector3<f64>>,
+    table: Table,
+    thrust_col: usize,
+    torque_col: usize,
+    max_command_v: f64,
+    time_constant_s: f64,
+}
+
+impl Thruster {
+    /// Builds a thruster from checked values: a table over voltage (x in V) with thrust (N)
+    /// and torque (N·m) columns, V_max > 0, T_m ≥ 0.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        name: impl Into<String>,
+        r_m: Vector3<f64>,
+        axis: Unit<Vector3<f64>>,
+        table: Table,
+        (thrust_col, torque_col): (usize, usize),
+        max_command_v: f64,
+        time_constant_s: f64,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            r_m,
+            axis,
+            table,
+            thrust_col,
+            torque_col,
+            max_command_v,
+            time_constant_s,
+        }
+    }
+
+    /// The thruster's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Position in {b}, m.
+    pub fn r_m(&self) -> Vector3<f64> {
+        self.r_m
+    }
+
+    /// Thrust axis (unit, {b}).
+    pub fn axis(&self) -> Vector3<f64> {
+        self.axis.into_inner()
+    }
+
+    /// V_max, V: commands are limited to [-V_max, V_max].
+    pub fn max_command_v(&self) -> f64 {
+        self.max_command_v
+    }
+
+    /// Motor time constant T_m, s (0: no lag).
+    pub fn time_constant_s(&self) -> f64 {
+        self.time_constant_s
+    }
+
+    /// The thrust/torque table.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+
+    /// Limits a command to the symmetric range, V.
+    #[inline]
+    pub fn clamp(&self, v: f64) -> f64 {
+        v.clamp(-self.max_command_v, self.max_command_v)
+    }
+
+    /// Thrust T(V), N, and reaction torque Q(V), N·m, at applied voltage V.
+    #[inline]
+    pub fn thrust_torque(&self, volts: f64) -> (f64, f64) {
+        let c = self.table.locate(volts);
+        (self.table.value(c, self.thrust_col), self.table.value(c, self.torque_col))
+    }
+
+    /// The wrench about o_b in {b} at applied voltage V.
+    #[inline]
+    pub fn wrench(&self, volts: f64) -> Vector6<f64> {
+        let (t, q) = self.thrust_torque(volts);
+        let d = self.axis.into_inner();
+        let f = t * d;
+        let m = self.r_m.cross(&f) + q * d;
+        Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Extrapolation;
+    use approx::assert_relative_eq;
+    use std::path::Path;
+
+    fn thruster(r: Vector3<f64>, axis: Vector3<f64>) -> Thruster {
+        let t = Table::from_columns(
+            Path::new("t"),
+            "voltage_v",
+            vec![-16.0, 0.0, 16.0],
+            vec![("thrust_n".into(), vec![-40.0, 0.0, 51.4]), ("torque_n_m".into(), vec![-0.5, 0.0, 0.6])],
+            Extrapolation::Clamp,
+        )
+        .unwrap();
+        Thruster::new("main", r, Unit::new_normalize(axis), t, (0, 1), 16.0, 0.0)
+    }
+
+    #[test]
+    fn thrust_along_axis_with_moment_from_offset() {
+        let th = thruster(Vector3::new(-0.3, 0.0, 0.05), Vector3::x());
+        let w = th.wrench(8.0);
+        assert_relative_eq!(w[0], 25.7, epsilon = 1e-12);
+        // r × F: a thrust line 5 cm below the origin pitches the nose up (M = z·X > 0).
+        assert_relative_eq!(w[4], 0.05 * 25.7, epsilon = 1e-12);
+        assert_relative_eq!(w[3], 0.3, epsilon = 1e-12); // reaction torque about +x
+        assert_eq!(th.clamp(20.0), 16.0);
+        assert_eq!(th.clamp(-20.0), -16.0);
+    }
+}

@@ -1,0 +1,169 @@
+//! `[[control_surface]]` and `[[thruster]]` sections of a vehicle file.
+
+use super::{ConfigError, Source, positive};
+use crate::actuators::{ControlSurface, MAX_SURFACES, MAX_THRUSTERS, SurfaceKind, Thruster};
+use crate::math::{Extrapolation, Table, XColumn};
+use nalgebra::{Unit, Vector3};
+use serde::Deserialize;
+use std::f64::consts::PI;
+
+fn clamp_policy() -> Extrapolation {
+    Extrapolation::Clamp
+}
+fn yes() -> bool {
+    true
+}
+
+/// One `[[control_surface]]`: a rudder or flap modelled as a flat plate (paper eq. 2-9).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSurfaceConfig {
+    /// Unique name (scenarios may address a surface by name, or all surfaces of a kind).
+    pub name: String,
+    /// `rudder` or `flap`.
+    pub kind: SurfaceKind,
+    /// Plate area A, m², > 0.
+    pub area_m2: f64,
+    /// Centre of pressure in {b} (FRD) relative to the body origin, m.
+    pub centre_of_pressure_m: [f64; 3],
+    /// Hinge axis in {b}; a positive deflection rotates the plate about it by the right-hand
+    /// rule. Normalised at load; must not be parallel to body x (the chord at zero deflection).
+    pub hinge_axis: [f64; 3],
+    /// CSV table of C_L and C_D against angle of attack: columns `alpha_deg` (or `alpha_rad`),
+    /// `cl`, `cd`, over 0-90°. Path relative to the vehicle file.
+    pub coefficients: String,
+    /// Extrapolation outside the table (default `clamp`).
+    #[serde(default = "clamp_policy")]
+    pub extrapolation: Extrapolation,
+    /// Deflection limits [lo, hi], degrees, lo < hi.
+    pub deflection_limits_deg: [f64; 2],
+    /// Include ω × r_cp in the flow at the centre of pressure (default true).
+    #[serde(default = "yes")]
+    pub rotational_flow: bool,
+}
+
+/// One `[[thruster]]`: thrust and reaction torque from a table over command voltage.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrusterConfig {
+    /// Unique name.
+    pub name: String,
+    /// Position in {b}, m.
+    pub position_m: [f64; 3],
+    /// Thrust direction in {b} for positive thrust (normalised at load; nonzero).
+    pub direction: [f64; 3],
+    /// CSV table with columns `voltage_v`, `thrust_n`, `torque_n_m`; path relative to the
+    /// vehicle file. Torque is about `direction`.
+    pub table: String,
+    /// Extrapolation outside the table (default `clamp`).
+    #[serde(default = "clamp_policy")]
+    pub extrapolation: Extrapolation,
+    /// Largest command magnitude V_max, V, > 0 (commands are limited to ±V_max; command
+    /// fractions are relative to it).
+    pub max_command_v: f64,
+    /// First-order motor lag T_m, s, >= 0 (default 0: none).
+    #[serde(default)]
+    pub time_constant_s: f64,
+}
+
+fn unit(src: &Source, key: &str, v: [f64; 3]) -> Result<Unit<Vector3<f64>>, ConfigError> {
+    let v = Vector3::from(v);
+    if v.norm() < 1e-9 {
+        return Err(src.invalid(key, "a nonzero vector", format!("{:?}", v.as_slice())));
+    }
+    Ok(Unit::new_normalize(v))
+}
+
+pub(super) fn build_surfaces(src: &Source, cfgs: &[ControlSurfaceConfig]) -> Result<Vec<ControlSurface>, ConfigError> {
+    if cfgs.len() > MAX_SURFACES {
+        return Err(src.invalid("control_surface", format!("at most {MAX_SURFACES} entries"), cfgs.len()));
+    }
+    let mut out = Vec::with_capacity(cfgs.len());
+    for (i, c) in cfgs.iter().enumerate() {
+        let key = |k: &str| format!("control_surface[{i}].{k}");
+        if cfgs[..i].iter().any(|o| o.name == c.name) {
+            return Err(src.invalid(&key("name"), "unique among control surfaces", format!("{:?}", c.name)));
+        }
+        positive(src, &key("area_m2"), c.area_m2)?;
+        let hinge = unit(src, &key("hinge_axis"), c.hinge_axis)?;
+        if hinge.cross(&Vector3::x()).norm() < 1e-6 {
+            return Err(src.invalid(
+                &key("hinge_axis"),
+                "not parallel to body x (the chord lies along x at zero deflection)",
+                format!("{:?}", c.hinge_axis),
+            ));
+        }
+        let [lo, hi] = c.deflection_limits_deg;
+        if !(lo < hi) {
+            return Err(src.invalid(
+                &key("deflection_limits_deg"),
+                "[lo, hi] with lo < hi",
+                format!("[{lo}, {hi}]"),
+            ));
+        }
+        let table = Table::from_csv(
+            &src.resolve(&c.coefficients),
+            &[
+                XColumn {
+                    name: "alpha_deg",
+                    to_si: PI / 180.0,
+                },
+                XColumn {
+                    name: "alpha_rad",
+                    to_si: 1.0,
+                },
+            ],
+            &["cl", "cd"],
+            c.extrapolation,
+        )?;
+        out.push(ControlSurface::new(
+            c.name.clone(),
+            c.kind,
+            c.area_m2,
+            Vector3::from(c.centre_of_pressure_m),
+            hinge,
+            table,
+            (0, 1),
+            (lo.to_radians(), hi.to_radians()),
+            c.rotational_flow,
+        ));
+    }
+    Ok(out)
+}
+
+pub(super) fn build_thrusters(src: &Source, cfgs: &[ThrusterConfig]) -> Result<Vec<Thruster>, ConfigError> {
+    if cfgs.len() > MAX_THRUSTERS {
+        return Err(src.invalid("thruster", format!("at most {MAX_THRUSTERS} entries"), cfgs.len()));
+    }
+    let mut out = Vec::with_capacity(cfgs.len());
+    for (i, c) in cfgs.iter().enumerate() {
+        let key = |k: &str| format!("thruster[{i}].{k}");
+        if cfgs[..i].iter().any(|o| o.name == c.name) {
+            return Err(src.invalid(&key("name"), "unique among thrusters", format!("{:?}", c.name)));
+        }
+        let axis = unit(src, &key("direction"), c.direction)?;
+        positive(src, &key("max_command_v"), c.max_command_v)?;
+        if c.time_constant_s < 0.0 {
+            return Err(src.invalid(&key("time_constant_s"), ">= 0", c.time_constant_s));
+        }
+        let table = Table::from_csv(
+            &src.resolve(&c.table),
+            &[XColumn {
+                name: "voltage_v",
+                to_si: 1.0,
+            }],
+            &["thrust_n", "torque_n_m"],
+            c.extrapolation,
+        )?;
+        out.push(Thruster::new(
+            c.name.clone(),
+            Vector3::from(c.position_m),
+            axis,
+            table,
+            (0, 1),
+            c.max_command_v,
+            c.time_constant_s,
+        ));
+    }
+    Ok(out)
+}
