@@ -66,9 +66,11 @@
 
 #![warn(missing_docs)]
 
+pub mod actuators;
 pub mod cli;
 pub mod config;
 mod error;
+pub mod estimate;
 pub mod fixtures;
 pub mod hydro;
 pub mod integrator;

@@ -25,6 +25,21 @@ impl SurfaceKind {
     }
 }
 
+/// How the lever arm from the hinge point to the centre of pressure moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CpArm {
+    /// The arm turns with the plate: rotated by the deflection δ about the hinge axis (a
+    /// centre of pressure at a fixed chord fraction of the deflected plate). Physical.
+    #[default]
+    Deflection,
+    /// The arm turns by the section flow angle β = atan2(v_p·(x̂ × ĥ), v_p·x̂) about the hinge
+    /// axis: the lever arms `a sin β`, `b cos β` of the paper's eq. (9) and the published model.
+    /// This turns the arm opposite to the flow, so it is not physical; it exists to reproduce
+    /// the published results (`data/vehicles/acutus-icinco2019`).
+    FlowAngleEq9,
+}
+
 /// Intermediate quantities of one surface evaluation, for tests, diagnostics and output.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SurfaceLoads {
@@ -41,7 +56,10 @@ pub struct SurfaceLoads {
 }
 
 /// A flat control surface hinged about `hinge` (unit vector in {b}), its chord along body x
-/// at zero deflection, loads applied at the centre of pressure `r_cp` (m, {b}).
+/// at zero deflection, loads applied at the centre of pressure
+/// `r_cp = r_hinge + R(ĥ, φ) a` (m, {b}): the hinge point plus the lever arm `a`, turned by
+/// φ = δ ([`CpArm::Deflection`]) or by the flow angle ([`CpArm::FlowAngleEq9`]); `a = 0`
+/// gives a fixed centre of pressure.
 ///
 /// For a deflection δ the chord is `ĉ = R(ĥ, δ) x̂_b`; the section plane is normal to ĥ.
 /// With the velocity of the centre of pressure through the water
@@ -63,7 +81,9 @@ pub struct ControlSurface {
     name: String,
     kind: SurfaceKind,
     area_m2: f64,
-    r_cp_m: Vector3<f64>,
+    r_hinge_m: Vector3<f64>,
+    arm_m: Vector3<f64>,
+    arm_rotation: CpArm,
     hinge: Unit<Vector3<f64>>,
     coefficients: Table,
     cl_col: usize,
@@ -73,9 +93,9 @@ pub struct ControlSurface {
 }
 
 impl ControlSurface {
-    /// Builds a surface from checked values: area > 0, unit hinge not parallel to body x,
-    /// a table with x = α (rad) whose columns `cl_col` and `cd_col` hold C_L and C_D, limits
-    /// lo < hi (rad).
+    /// Builds a surface with a fixed centre of pressure from checked values: area > 0, unit
+    /// hinge not parallel to body x, a table with x = α (rad) whose columns `cl_col` and
+    /// `cd_col` hold C_L and C_D, limits lo < hi (rad). See [`ControlSurface::with_arm`].
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         name: impl Into<String>,
@@ -92,7 +112,9 @@ impl ControlSurface {
             name: name.into(),
             kind,
             area_m2,
-            r_cp_m,
+            r_hinge_m: r_cp_m,
+            arm_m: Vector3::zeros(),
+            arm_rotation: CpArm::Deflection,
             hinge,
             coefficients,
             cl_col,
@@ -117,9 +139,42 @@ impl ControlSurface {
         self.area_m2
     }
 
-    /// Centre of pressure in {b}, m.
+    /// Makes the centre of pressure move: hinge point `r_hinge_m` plus the lever arm `arm_m`
+    /// (both {b}, m, the arm at zero rotation) turned as `rotation` says.
+    pub fn with_arm(
+        mut self,
+        r_hinge_m: Vector3<f64>,
+        arm_m: Vector3<f64>,
+        rotation: CpArm,
+    ) -> Self {
+        self.r_hinge_m = r_hinge_m;
+        self.arm_m = arm_m;
+        self.arm_rotation = rotation;
+        self
+    }
+
+    /// Centre of pressure at zero deflection and zero flow angle, {b}, m.
     pub fn r_cp_m(&self) -> Vector3<f64> {
-        self.r_cp_m
+        self.r_hinge_m + self.arm_m
+    }
+
+    /// Hinge point, lever arm ({b}, m) and how the arm turns.
+    pub fn arm(&self) -> (Vector3<f64>, Vector3<f64>, CpArm) {
+        (self.r_hinge_m, self.arm_m, self.arm_rotation)
+    }
+
+    /// Centre of pressure for deflection δ and section flow `v_p` ({b}, m).
+    #[inline]
+    pub fn r_cp_at(&self, delta_rad: f64, v_p: &Vector3<f64>) -> Vector3<f64> {
+        if self.arm_m == Vector3::zeros() {
+            return self.r_hinge_m;
+        }
+        let h = self.hinge.into_inner();
+        let phi = match self.arm_rotation {
+            CpArm::Deflection => delta_rad,
+            CpArm::FlowAngleEq9 => v_p.dot(&Vector3::x().cross(&h)).atan2(v_p.x),
+        };
+        self.r_hinge_m + Rotation3::from_axis_angle(&self.hinge, phi) * self.arm_m
     }
 
     /// Hinge axis (unit, {b}); a positive deflection rotates the plate about it by the
@@ -147,11 +202,18 @@ impl ControlSurface {
     /// Loads for deflection `delta_rad` (already clamped), body velocity `v_b` (m/s), body rate
     /// `omega_b` (rad/s) and water density `rho` (kg/m³).
     #[inline]
-    pub fn loads(&self, delta_rad: f64, v_b: &Vector3<f64>, omega_b: &Vector3<f64>, rho: f64) -> SurfaceLoads {
+    pub fn loads(
+        &self,
+        delta_rad: f64,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> SurfaceLoads {
         let h = self.hinge.into_inner();
         let mut v = *v_b;
         if self.rotational_flow {
-            v += omega_b.cross(&self.r_cp_m);
+            // The flow at the nominal centre of pressure (the arm's own motion is second order).
+            v += omega_b.cross(&self.r_cp_m());
         }
         let v_p = v - h * h.dot(&v);
         let speed2 = v_p.norm_squared();
@@ -174,7 +236,7 @@ impl ControlSurface {
         let side = l_raw.dot(&normal) * vn;
         let l_hat = if side > 0.0 { -l_raw } else { l_raw };
         let f = -drag * dir + lift * l_hat;
-        let m = self.r_cp_m.cross(&f);
+        let m = self.r_cp_at(delta_rad, &v_p).cross(&f);
         SurfaceLoads {
             speed_m_s: speed,
             alpha_rad: alpha,
@@ -186,7 +248,13 @@ impl ControlSurface {
 
     /// The wrench alone (the hot-loop entry point).
     #[inline]
-    pub fn wrench(&self, delta_rad: f64, v_b: &Vector3<f64>, omega_b: &Vector3<f64>, rho: f64) -> Vector6<f64> {
+    pub fn wrench(
+        &self,
+        delta_rad: f64,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> Vector6<f64> {
         self.loads(delta_rad, v_b, omega_b, rho).wrench
     }
 }
@@ -202,9 +270,18 @@ mod tests {
     fn table() -> Table {
         let alpha: Vec<f64> = (0..=90).map(|d| (d as f64).to_radians()).collect();
         let cl = alpha.iter().map(|a| 1.7 * a.sin() * a.cos()).collect();
-        let cd = alpha.iter().map(|a| 0.02 + 1.7 * a.sin() * a.sin()).collect();
-        Table::from_columns(Path::new("t"), "alpha_rad", alpha, vec![("cl".into(), cl), ("cd".into(), cd)], Extrapolation::Clamp)
-            .unwrap()
+        let cd = alpha
+            .iter()
+            .map(|a| 0.02 + 1.7 * a.sin() * a.sin())
+            .collect();
+        Table::from_columns(
+            Path::new("t"),
+            "alpha_rad",
+            alpha,
+            vec![("cl".into(), cl), ("cd".into(), cd)],
+            Extrapolation::Clamp,
+        )
+        .unwrap()
     }
 
     fn rudder(r: Vector3<f64>, rotational_flow: bool) -> ControlSurface {
@@ -252,7 +329,11 @@ mod tests {
         let l = s.loads(0.0, &Vector3::new(2.0, 0.0, 0.0), &Vector3::zeros(), 1000.0);
         assert_eq!(l.alpha_rad, 0.0);
         assert_eq!(l.lift_n, 0.0);
-        assert_relative_eq!(l.wrench[0], -0.5 * 1000.0 * 0.01 * 4.0 * 0.02, epsilon = 1e-12);
+        assert_relative_eq!(
+            l.wrench[0],
+            -0.5 * 1000.0 * 0.01 * 4.0 * 0.02,
+            epsilon = 1e-12
+        );
         assert_eq!((l.wrench[1], l.wrench[2]), (0.0, 0.0));
     }
 
@@ -262,12 +343,22 @@ mod tests {
         let v = Vector3::new(1.5, 0.2, -0.1);
         let w = Vector3::new(0.1, -0.2, 0.3);
         let plus = s.loads(0.3, &v, &w, 1000.0);
-        let minus = s.loads(-0.3, &v.component_mul(&Vector3::new(1.0, -1.0, 1.0)), &w.component_mul(&Vector3::new(-1.0, 1.0, -1.0)), 1000.0);
+        let minus = s.loads(
+            -0.3,
+            &v.component_mul(&Vector3::new(1.0, -1.0, 1.0)),
+            &w.component_mul(&Vector3::new(-1.0, 1.0, -1.0)),
+            1000.0,
+        );
         // Mirror image in the x-z plane: the side force flips, the drag does not.
         assert_relative_eq!(plus.wrench[1], -minus.wrench[1], epsilon = 1e-12);
         assert_relative_eq!(plus.wrench[0], minus.wrench[0], epsilon = 1e-12);
         let a = s.loads(0.2, &Vector3::new(2.0, 0.0, 0.0), &Vector3::zeros(), 1000.0);
-        let b = s.loads(-0.2, &Vector3::new(2.0, 0.0, 0.0), &Vector3::zeros(), 1000.0);
+        let b = s.loads(
+            -0.2,
+            &Vector3::new(2.0, 0.0, 0.0),
+            &Vector3::zeros(),
+            1000.0,
+        );
         assert!(a.wrench[1] < 0.0 && b.wrench[1] > 0.0, "{a:?} {b:?}");
         // Drag opposes the motion of the centre of pressure: the force does negative work on it,
         // for any deflection and flow direction including reversed flow.
@@ -287,13 +378,77 @@ mod tests {
     }
 
     #[test]
+    fn arm_follows_the_plate_or_the_paper_flow_angle() {
+        // Flap hinged at x = -0.09 m with a 0.075 m arm aft, hinge +y (the published flap).
+        let base = ControlSurface::new(
+            "flap",
+            SurfaceKind::Flap,
+            0.02,
+            Vector3::zeros(),
+            Unit::new_normalize(Vector3::y()),
+            table(),
+            (0, 1),
+            (-1.0, 1.0),
+            false,
+        );
+        let hinge = Vector3::new(-0.09, 0.138, 0.03);
+        let arm = Vector3::new(-0.075, 0.0, 0.0);
+        let (u, w): (f64, f64) = (1.2, 0.15);
+        let v_p = Vector3::new(u, 0.0, w);
+        let beta = w.atan2(u);
+        // Paper eq. (9): My = Fx (rz + (b/2) sin β) + Fz (rx + (b/2) cos β), i.e. the centre of
+        // pressure at x = -(rx + (b/2) cos β), z = rz + (b/2) sin β.
+        let eq9 = base
+            .clone()
+            .with_arm(hinge, arm, CpArm::FlowAngleEq9)
+            .r_cp_at(0.3, &v_p);
+        assert_relative_eq!(
+            eq9,
+            Vector3::new(
+                -(0.09 + 0.075 * beta.cos()),
+                0.138,
+                0.03 + 0.075 * beta.sin()
+            ),
+            epsilon = 1e-15
+        );
+        // With the plate: a positive flap raises the leading edge (rotation about +y), so the
+        // aft arm moves down (+z) by 0.075 sin δ.
+        let plate = base
+            .with_arm(hinge, arm, CpArm::Deflection)
+            .r_cp_at(0.3, &v_p);
+        assert_relative_eq!(
+            plate,
+            Vector3::new(
+                -0.09 - 0.075 * 0.3f64.cos(),
+                0.138,
+                0.03 + 0.075 * 0.3f64.sin()
+            ),
+            epsilon = 1e-15
+        );
+    }
+
+    #[test]
     fn rotational_flow_adds_yaw_damping() {
         // A tail rudder at zero deflection, yawing in place: ω × r gives a sway flow at the tail
         // whose lift opposes the rotation.
         let s = rudder(Vector3::new(-0.4, 0.0, 0.0), true);
-        let l = s.loads(0.0, &Vector3::new(1.0, 0.0, 0.0), &Vector3::new(0.0, 0.0, 0.5), 1000.0);
+        let l = s.loads(
+            0.0,
+            &Vector3::new(1.0, 0.0, 0.0),
+            &Vector3::new(0.0, 0.0, 0.5),
+            1000.0,
+        );
         assert!(l.wrench[5] < 0.0, "{l:?}");
         let off = rudder(Vector3::new(-0.4, 0.0, 0.0), false);
-        assert_eq!(off.loads(0.0, &Vector3::new(1.0, 0.0, 0.0), &Vector3::new(0.0, 0.0, 0.5), 1000.0).wrench[5], 0.0);
+        assert_eq!(
+            off.loads(
+                0.0,
+                &Vector3::new(1.0, 0.0, 0.0),
+                &Vector3::new(0.0, 0.0, 0.5),
+                1000.0
+            )
+            .wrench[5],
+            0.0
+        );
     }
 }

@@ -4,7 +4,7 @@
 mod control_surface;
 mod thruster;
 
-pub use control_surface::{ControlSurface, SurfaceKind, SurfaceLoads};
+pub use control_surface::{ControlSurface, CpArm, SurfaceKind, SurfaceLoads};
 pub use thruster::Thruster;
 
 /// Most control surfaces a vehicle may have (inputs are fixed-size arrays: no allocation).

@@ -91,7 +91,10 @@ impl Thruster {
     #[inline]
     pub fn thrust_torque(&self, volts: f64) -> (f64, f64) {
         let c = self.table.locate(volts);
-        (self.table.value(c, self.thrust_col), self.table.value(c, self.torque_col))
+        (
+            self.table.value(c, self.thrust_col),
+            self.table.value(c, self.torque_col),
+        )
     }
 
     /// The wrench about o_b in {b} at applied voltage V.
@@ -117,7 +120,10 @@ mod tests {
             Path::new("t"),
             "voltage_v",
             vec![-16.0, 0.0, 16.0],
-            vec![("thrust_n".into(), vec![-40.0, 0.0, 51.4]), ("torque_n_m".into(), vec![-0.5, 0.0, 0.6])],
+            vec![
+                ("thrust_n".into(), vec![-40.0, 0.0, 51.4]),
+                ("torque_n_m".into(), vec![-0.5, 0.0, 0.6]),
+            ],
             Extrapolation::Clamp,
         )
         .unwrap();

@@ -2,6 +2,9 @@
 //! `main.rs` only calls [`main_with_args`] and exits with its code.
 
 mod check;
+mod estimate;
+
+pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs};
 
 use crate::Error;
 use crate::config::Overrides;
@@ -31,6 +34,11 @@ pub enum Command {
     ///
     /// Example: acutus check data/vehicles/cylinder/vehicle.toml
     Check(CheckArgs),
+    /// Estimate model parameters from data: `estimate damping CFD.csv` fits damping
+    /// coefficients to a CFD table and writes a `[damping]` section.
+    ///
+    /// Example: acutus estimate damping cfd/hull.csv -o damping.toml
+    Estimate(EstimateArgs),
 }
 
 /// Arguments of `acutus run`.
@@ -126,6 +134,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
         Command::Run(a) => run_scenario(a, out),
         Command::Check(a) => check::check(&a.file, out),
+        Command::Estimate(a) => estimate::estimate(a, out),
     }
 }
 

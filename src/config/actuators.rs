@@ -1,7 +1,7 @@
 //! `[[control_surface]]` and `[[thruster]]` sections of a vehicle file.
 
 use super::{ConfigError, Source, positive};
-use crate::actuators::{ControlSurface, MAX_SURFACES, MAX_THRUSTERS, SurfaceKind, Thruster};
+use crate::actuators::{ControlSurface, CpArm, MAX_SURFACES, MAX_THRUSTERS, SurfaceKind, Thruster};
 use crate::math::{Extrapolation, Table, XColumn};
 use nalgebra::{Unit, Vector3};
 use serde::Deserialize;
@@ -24,8 +24,17 @@ pub struct ControlSurfaceConfig {
     pub kind: SurfaceKind,
     /// Plate area A, m², > 0.
     pub area_m2: f64,
-    /// Centre of pressure in {b} (FRD) relative to the body origin, m.
-    pub centre_of_pressure_m: [f64; 3],
+    /// A fixed centre of pressure in {b} (FRD) relative to the body origin, m. Give this, or
+    /// `hinge_point_m` with `cp_arm_m`.
+    pub centre_of_pressure_m: Option<[f64; 3]>,
+    /// A point on the hinge line in {b}, m (with `cp_arm_m`: a moving centre of pressure).
+    pub hinge_point_m: Option<[f64; 3]>,
+    /// Lever arm from the hinge point to the centre of pressure at zero deflection, {b}, m.
+    pub cp_arm_m: Option<[f64; 3]>,
+    /// How the arm turns: `deflection` (default, with the plate) or `flow_angle_eq9` (the
+    /// paper's eq. 9 lever arms; reproduces the published model, not physical).
+    #[serde(default)]
+    pub cp_arm_rotation: CpArm,
     /// Hinge axis in {b}; a positive deflection rotates the plate about it by the right-hand
     /// rule. Normalised at load; must not be parallel to body x (the chord at zero deflection).
     pub hinge_axis: [f64; 3],
@@ -66,6 +75,10 @@ pub struct ThrusterConfig {
     pub time_constant_s: f64,
 }
 
+fn given(b: bool) -> &'static str {
+    if b { "given" } else { "absent" }
+}
+
 fn unit(src: &Source, key: &str, v: [f64; 3]) -> Result<Unit<Vector3<f64>>, ConfigError> {
     let v = Vector3::from(v);
     if v.norm() < 1e-9 {
@@ -74,15 +87,26 @@ fn unit(src: &Source, key: &str, v: [f64; 3]) -> Result<Unit<Vector3<f64>>, Conf
     Ok(Unit::new_normalize(v))
 }
 
-pub(super) fn build_surfaces(src: &Source, cfgs: &[ControlSurfaceConfig]) -> Result<Vec<ControlSurface>, ConfigError> {
+pub(super) fn build_surfaces(
+    src: &Source,
+    cfgs: &[ControlSurfaceConfig],
+) -> Result<Vec<ControlSurface>, ConfigError> {
     if cfgs.len() > MAX_SURFACES {
-        return Err(src.invalid("control_surface", format!("at most {MAX_SURFACES} entries"), cfgs.len()));
+        return Err(src.invalid(
+            "control_surface",
+            format!("at most {MAX_SURFACES} entries"),
+            cfgs.len(),
+        ));
     }
     let mut out = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
         let key = |k: &str| format!("control_surface[{i}].{k}");
         if cfgs[..i].iter().any(|o| o.name == c.name) {
-            return Err(src.invalid(&key("name"), "unique among control surfaces", format!("{:?}", c.name)));
+            return Err(src.invalid(
+                &key("name"),
+                "unique among control surfaces",
+                format!("{:?}", c.name),
+            ));
         }
         positive(src, &key("area_m2"), c.area_m2)?;
         let hinge = unit(src, &key("hinge_axis"), c.hinge_axis)?;
@@ -94,7 +118,7 @@ pub(super) fn build_surfaces(src: &Source, cfgs: &[ControlSurfaceConfig]) -> Res
             ));
         }
         let [lo, hi] = c.deflection_limits_deg;
-        if !(lo < hi) {
+        if lo >= hi {
             return Err(src.invalid(
                 &key("deflection_limits_deg"),
                 "[lo, hi] with lo < hi",
@@ -116,30 +140,60 @@ pub(super) fn build_surfaces(src: &Source, cfgs: &[ControlSurfaceConfig]) -> Res
             &["cl", "cd"],
             c.extrapolation,
         )?;
-        out.push(ControlSurface::new(
-            c.name.clone(),
-            c.kind,
-            c.area_m2,
-            Vector3::from(c.centre_of_pressure_m),
-            hinge,
-            table,
-            (0, 1),
-            (lo.to_radians(), hi.to_radians()),
-            c.rotational_flow,
-        ));
+        let (hinge_point, arm) = match (c.centre_of_pressure_m, c.hinge_point_m, c.cp_arm_m) {
+            (Some(cp), None, None) => (Vector3::from(cp), Vector3::zeros()),
+            (None, Some(h), Some(a)) => (Vector3::from(h), Vector3::from(a)),
+            _ => {
+                return Err(src.invalid(
+                    &key("centre_of_pressure_m"),
+                    "given alone, or replaced by both hinge_point_m and cp_arm_m",
+                    format!(
+                        "centre_of_pressure_m {}, hinge_point_m {}, cp_arm_m {}",
+                        given(c.centre_of_pressure_m.is_some()),
+                        given(c.hinge_point_m.is_some()),
+                        given(c.cp_arm_m.is_some())
+                    ),
+                ));
+            }
+        };
+        out.push(
+            ControlSurface::new(
+                c.name.clone(),
+                c.kind,
+                c.area_m2,
+                hinge_point,
+                hinge,
+                table,
+                (0, 1),
+                (lo.to_radians(), hi.to_radians()),
+                c.rotational_flow,
+            )
+            .with_arm(hinge_point, arm, c.cp_arm_rotation),
+        );
     }
     Ok(out)
 }
 
-pub(super) fn build_thrusters(src: &Source, cfgs: &[ThrusterConfig]) -> Result<Vec<Thruster>, ConfigError> {
+pub(super) fn build_thrusters(
+    src: &Source,
+    cfgs: &[ThrusterConfig],
+) -> Result<Vec<Thruster>, ConfigError> {
     if cfgs.len() > MAX_THRUSTERS {
-        return Err(src.invalid("thruster", format!("at most {MAX_THRUSTERS} entries"), cfgs.len()));
+        return Err(src.invalid(
+            "thruster",
+            format!("at most {MAX_THRUSTERS} entries"),
+            cfgs.len(),
+        ));
     }
     let mut out = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
         let key = |k: &str| format!("thruster[{i}].{k}");
         if cfgs[..i].iter().any(|o| o.name == c.name) {
-            return Err(src.invalid(&key("name"), "unique among thrusters", format!("{:?}", c.name)));
+            return Err(src.invalid(
+                &key("name"),
+                "unique among thrusters",
+                format!("{:?}", c.name),
+            ));
         }
         let axis = unit(src, &key("direction"), c.direction)?;
         positive(src, &key("max_command_v"), c.max_command_v)?;

@@ -12,8 +12,9 @@ pub use actuators::{ControlSurfaceConfig, ThrusterConfig};
 pub use error::ConfigError;
 pub use matrix::SquareMatrix;
 pub use scenario::{
-    InitialConfig, InputTiming, OutputConfig, Overrides, ScenarioConfig, ScenarioKind,
-    ScheduleConfig, WrenchFrame, WrenchPointConfig,
+    InitialConfig, InputTiming, Interpolation, OutputConfig, Overrides, PitchConfig, Reversal,
+    ScenarioConfig, ScenarioKind, ScheduleConfig, SignalConfig, TurningCircleConfig, WrenchFrame,
+    WrenchPointConfig, ZigzagConfig,
 };
 pub use source::Source;
 pub(crate) use vehicle::positive;

@@ -3,6 +3,7 @@
 use super::{ConfigError, Source, positive};
 use crate::integrator::Method;
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// The kind of scenario (`kind = "schedule"`); each kind reads its own section.
@@ -12,6 +13,12 @@ use std::path::PathBuf;
 pub enum ScenarioKind {
     /// Open-loop inputs on a time schedule (`[schedule]`).
     Schedule,
+    /// Zigzag manoeuvre (`[zigzag]`).
+    Zigzag,
+    /// Turning circles, one case per rudder angle (`[turning_circle]`).
+    TurningCircle,
+    /// Pitch manoeuvre: flap schedule at constant thrust (`[pitch]`).
+    Pitch,
 }
 
 impl ScenarioKind {
@@ -19,6 +26,9 @@ impl ScenarioKind {
     pub fn as_str(self) -> &'static str {
         match self {
             ScenarioKind::Schedule => "schedule",
+            ScenarioKind::Zigzag => "zigzag",
+            ScenarioKind::TurningCircle => "turning_circle",
+            ScenarioKind::Pitch => "pitch",
         }
     }
 }
@@ -65,6 +75,12 @@ pub struct ScenarioConfig {
     pub output: OutputConfig,
     /// `[schedule]`, for `kind = "schedule"`.
     pub schedule: Option<ScheduleConfig>,
+    /// `[zigzag]`, for `kind = "zigzag"`.
+    pub zigzag: Option<ZigzagConfig>,
+    /// `[turning_circle]`, for `kind = "turning_circle"`.
+    pub turning_circle: Option<TurningCircleConfig>,
+    /// `[pitch]`, for `kind = "pitch"`.
+    pub pitch: Option<PitchConfig>,
 }
 
 fn default_dt() -> f64 {
@@ -132,6 +148,103 @@ pub struct ScheduleConfig {
     /// after the last; one point gives a constant wrench; none, no wrench.
     #[serde(default)]
     pub wrench: Vec<WrenchPointConfig>,
+    /// Control-surface deflections, degrees, keyed by surface name or kind (`rudder`, `flap`:
+    /// every surface of that kind).
+    #[serde(default)]
+    pub surface_deg: BTreeMap<String, SignalConfig>,
+    /// Thruster commands, V, keyed by thruster name (or `all`).
+    #[serde(default)]
+    pub thruster_v: BTreeMap<String, SignalConfig>,
+    /// Thruster commands as a fraction of each thruster's `max_command_v`, keyed by name (or
+    /// `all`).
+    #[serde(default)]
+    pub thruster_fraction: BTreeMap<String, SignalConfig>,
+}
+
+/// Interpolation between signal breakpoints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Interpolation {
+    /// Linear ramps between breakpoints.
+    #[default]
+    Linear,
+    /// Each value holds from its time until the next breakpoint.
+    Step,
+}
+
+/// A scalar input signal: `value = c` (constant) or `points = [[t_s, value], ...]` with an
+/// `interpolation` (default `linear`; held before the first and after the last point).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SignalConfig {
+    /// A constant value.
+    pub value: Option<f64>,
+    /// Breakpoints `[t_s, value]`, times >= 0 and strictly increasing.
+    pub points: Option<Vec<[f64; 2]>>,
+    /// `linear` (default) or `step`.
+    #[serde(default)]
+    pub interpolation: Interpolation,
+}
+
+/// How a zigzag reversal is timed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reversal {
+    /// At the end of the step in which the heading passed the switch value (as a fixed-step
+    /// simulation without zero-crossing detection does).
+    #[default]
+    Step,
+    /// At the crossing located inside the step (bisection to 1e-10 s), independent of dt.
+    Interpolated,
+}
+
+/// `[zigzag]`: rudder ±δ, reversed when the heading passes ±ψ_s.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZigzagConfig {
+    /// Rudder amplitude δ, degrees, > 0. The rudder starts at +δ.
+    pub rudder_deg: f64,
+    /// Heading change ψ_s at which the rudder reverses, degrees, > 0.
+    pub heading_switch_deg: f64,
+    /// Constant thruster command, V (or give `thruster_fraction`).
+    pub thruster_v: Option<f64>,
+    /// Constant thruster command as a fraction of `max_command_v` (the paper's 75 % is 0.75).
+    pub thruster_fraction: Option<f64>,
+    /// `step` (default) or `interpolated`.
+    #[serde(default)]
+    pub reversal: Reversal,
+    /// Window [t0, t1] for the mean pitch and surge, s (default [20, duration_s]).
+    pub metrics_window_s: Option<[f64; 2]>,
+    /// Surfaces driven: a name or kind (default `rudder`).
+    pub surface: Option<String>,
+}
+
+/// `[turning_circle]`: constant rudder, one case per angle.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurningCircleConfig {
+    /// Rudder angles, degrees; each is a case.
+    pub rudder_deg: Vec<f64>,
+    /// Constant thruster command, V (or give `thruster_fraction`).
+    pub thruster_v: Option<f64>,
+    /// Constant thruster command as a fraction of `max_command_v`.
+    pub thruster_fraction: Option<f64>,
+    /// Surfaces driven: a name or kind (default `rudder`).
+    pub surface: Option<String>,
+}
+
+/// `[pitch]`: flap schedule at constant thrust (paper Fig. 7).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PitchConfig {
+    /// Flap deflection, degrees.
+    pub flap_deg: SignalConfig,
+    /// Constant thruster command, V (or give `thruster_fraction`).
+    pub thruster_v: Option<f64>,
+    /// Constant thruster command as a fraction of `max_command_v`.
+    pub thruster_fraction: Option<f64>,
+    /// Surfaces driven: a name or kind (default `flap`).
+    pub surface: Option<String>,
 }
 
 /// One breakpoint of the external wrench.

@@ -1,6 +1,7 @@
 //! Vehicle files (`vehicle.toml`): serde structs mirroring the file, and validation into a
 //! [`Vehicle`].
 
+use super::actuators::{ControlSurfaceConfig, ThrusterConfig, build_surfaces, build_thrusters};
 use super::{ConfigError, Source, SquareMatrix};
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::rigid_body::RigidBody;
@@ -30,6 +31,12 @@ pub struct VehicleConfig {
     /// `[damping]` (default: none).
     #[serde(default)]
     pub damping: DampingConfig,
+    /// `[[control_surface]]` entries.
+    #[serde(default)]
+    pub control_surface: Vec<ControlSurfaceConfig>,
+    /// `[[thruster]]` entries.
+    #[serde(default)]
+    pub thruster: Vec<ThrusterConfig>,
 }
 
 /// `[environment]`: physical constants.
@@ -138,6 +145,10 @@ pub struct DampingConfig {
     pub linear_negative_si: Option<SquareMatrix<6>>,
     /// Quadratic coefficients for ν_j < 0 (default: `quadratic_si`).
     pub quadratic_negative_si: Option<SquareMatrix<6>>,
+    /// A CFD table (format in `docs/cfd-table.md`), path relative to this file, fitted at load
+    /// with [`crate::estimate::fit_file`] (L and Q per sign, all force components). Replaces
+    /// the four matrices, which must then be absent or zero.
+    pub cfd_table: Option<String>,
 }
 
 /// Relative tolerance for symmetry checks: matrices typed by hand to 4-6 significant digits
@@ -265,12 +276,37 @@ impl VehicleConfig {
         let added_mass = AddedMass::new(m_a, self.added_mass.coriolis);
 
         let d = &self.damping;
-        let damping = Damping::asymmetric(
-            d.linear_si.0,
-            d.quadratic_si.0,
-            d.linear_negative_si.unwrap_or(d.linear_si).0,
-            d.quadratic_negative_si.unwrap_or(d.quadratic_si).0,
-        );
+        let damping = match &d.cfd_table {
+            Some(table) => {
+                let explicit = [
+                    ("linear_si", Some(d.linear_si)),
+                    ("quadratic_si", Some(d.quadratic_si)),
+                    ("linear_negative_si", d.linear_negative_si),
+                    ("quadratic_negative_si", d.quadratic_negative_si),
+                ];
+                if let Some((key, _)) = explicit
+                    .iter()
+                    .find(|(_, m)| m.is_some_and(|m| m.0 != Matrix6::zeros()))
+                {
+                    return Err(src.invalid(
+                        "damping.cfd_table",
+                        format!(
+                            "given without nonzero damping matrices (damping.{key} is nonzero; \
+                             the fit of the table replaces all four)"
+                        ),
+                        table,
+                    ));
+                }
+                let options = crate::estimate::FitOptions::default();
+                crate::estimate::fit_file(&src.resolve(table), &options)?.damping()
+            }
+            None => Damping::asymmetric(
+                d.linear_si.0,
+                d.quadratic_si.0,
+                d.linear_negative_si.unwrap_or(d.linear_si).0,
+                d.quadratic_negative_si.unwrap_or(d.quadratic_si).0,
+            ),
+        };
 
         let hull = Hull::new(rigid_body, added_mass, damping, restoring).map_err(|e| match e {
             HullError::MassMatrixNotPositiveDefinite => src.invalid(
@@ -284,7 +320,9 @@ impl VehicleConfig {
             .name
             .clone()
             .unwrap_or_else(|| default_name(src.path()));
-        Ok(Vehicle::new(name, environment, hull))
+        let surfaces = build_surfaces(src, &self.control_surface)?;
+        let thrusters = build_thrusters(src, &self.thruster)?;
+        Ok(Vehicle::new(name, environment, hull).with_actuators(surfaces, thrusters))
     }
 }
 
@@ -305,14 +343,13 @@ fn default_name(path: &Path) -> String {
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("vehicle");
-    if stem == "vehicle" {
-        if let Some(dir) = path
+    if stem == "vehicle"
+        && let Some(dir) = path
             .parent()
             .and_then(|p| p.file_name())
             .and_then(|s| s.to_str())
-        {
-            return dir.to_string();
-        }
+    {
+        return dir.to_string();
     }
     stem.to_string()
 }

@@ -62,10 +62,13 @@ impl Table {
             message,
         };
         if x.len() < 2 {
-            return Err(err(None, format!("needs at least 2 data rows, got {}", x.len())));
+            return Err(err(
+                None,
+                format!("needs at least 2 data rows, got {}", x.len()),
+            ));
         }
         for (k, w) in x.windows(2).enumerate() {
-            if !(w[1] > w[0]) {
+            if w[1] <= w[0] {
                 // Data row k+1 (0-based) is at line k + 3 when the header is line 1 and there
                 // are no comments; callers with line numbers check before this.
                 return Err(err(
@@ -84,7 +87,10 @@ impl Table {
         let mut y = vec![0.0; n * ncols];
         for (c, (name, col)) in columns.iter().enumerate() {
             if col.len() != n {
-                return Err(err(None, format!("column {name} has {} values, expected {n}", col.len())));
+                return Err(err(
+                    None,
+                    format!("column {name} has {} values, expected {n}", col.len()),
+                ));
             }
             for (r, v) in col.iter().enumerate() {
                 y[r * ncols + c] = *v;
@@ -115,7 +121,12 @@ impl Table {
     /// columns (the first present is used, converted to SI); `y` the required value columns
     /// (returned in that order; other columns are ignored). Lines starting with `#` are
     /// comments. Errors name the file, the line and the column.
-    pub fn from_csv(path: &Path, x: &[XColumn<'_>], y: &[&str], extrapolation: Extrapolation) -> Result<Self, ConfigError> {
+    pub fn from_csv(
+        path: &Path,
+        x: &[XColumn<'_>],
+        y: &[&str],
+        extrapolation: Extrapolation,
+    ) -> Result<Self, ConfigError> {
         let err = |line: Option<u64>, message: String| ConfigError::Table {
             path: path.to_path_buf(),
             line: line.map(|l| l as usize),
@@ -132,7 +143,12 @@ impl Table {
             .from_reader(file);
         let header = rdr
             .headers()
-            .map_err(|e| err(e.position().map(|p| p.line()), format!("cannot read the header: {e}")))?
+            .map_err(|e| {
+                err(
+                    e.position().map(|p| p.line()),
+                    format!("cannot read the header: {e}"),
+                )
+            })?
             .clone();
         let header_line = header.position().map_or(1, |p| p.line());
         let want = || {
@@ -140,46 +156,64 @@ impl Table {
             format!("{} and {}", xs.join(" or "), y.join(", "))
         };
         if header.is_empty() || header.iter().all(|h| h.is_empty()) {
-            return Err(err(Some(1), format!("empty table: expected a header naming {}", want())));
+            return Err(err(
+                Some(1),
+                format!("empty table: expected a header naming {}", want()),
+            ));
         }
         let found = header.iter().collect::<Vec<_>>().join(",");
         let (x_idx, x_col) = x
             .iter()
             .find_map(|c| header.iter().position(|h| h == c.name).map(|i| (i, *c)))
-            .ok_or_else(|| err(Some(header_line), format!("header must name columns {}, got {found}", want())))?;
+            .ok_or_else(|| {
+                err(
+                    Some(header_line),
+                    format!("header must name columns {}, got {found}", want()),
+                )
+            })?;
         let mut y_idx = Vec::with_capacity(y.len());
         for name in y {
-            let i = header
-                .iter()
-                .position(|h| h == *name)
-                .ok_or_else(|| err(Some(header_line), format!("header must name columns {}, got {found}", want())))?;
+            let i = header.iter().position(|h| h == *name).ok_or_else(|| {
+                err(
+                    Some(header_line),
+                    format!("header must name columns {}, got {found}", want()),
+                )
+            })?;
             y_idx.push(i);
         }
         let mut xs = Vec::new();
         let mut cols: Vec<Vec<f64>> = vec![Vec::new(); y.len()];
         for rec in rdr.records() {
-            let rec = rec.map_err(|e| err(e.position().map(|p| p.line()), format!("malformed row: {e}")))?;
+            let rec = rec.map_err(|e| {
+                err(
+                    e.position().map(|p| p.line()),
+                    format!("malformed row: {e}"),
+                )
+            })?;
             let line = rec.position().map(|p| p.line());
             let parse = |idx: usize, name: &str| -> Result<f64, ConfigError> {
                 let raw = rec.get(idx).unwrap_or("");
                 match raw.parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(err(line, format!("column {name}: expected a finite number, got {raw:?}"))),
+                    _ => Err(err(
+                        line,
+                        format!("column {name}: expected a finite number, got {raw:?}"),
+                    )),
                 }
             };
             let xv = parse(x_idx, x_col.name)? * x_col.to_si;
-            if let Some(&prev) = xs.last() {
-                if !(xv > prev) {
-                    return Err(err(
-                        line,
-                        format!(
-                            "column {}: must be strictly increasing, got {} after {}",
-                            x_col.name,
-                            xv / x_col.to_si,
-                            prev / x_col.to_si
-                        ),
-                    ));
-                }
+            if let Some(&prev) = xs.last()
+                && xv <= prev
+            {
+                return Err(err(
+                    line,
+                    format!(
+                        "column {}: must be strictly increasing, got {} after {}",
+                        x_col.name,
+                        xv / x_col.to_si,
+                        prev / x_col.to_si
+                    ),
+                ));
             }
             xs.push(xv);
             for (k, (&i, name)) in y_idx.iter().zip(y).enumerate() {
@@ -187,7 +221,10 @@ impl Table {
             }
         }
         if xs.len() < 2 {
-            return Err(err(None, format!("needs at least 2 data rows, got {}", xs.len())));
+            return Err(err(
+                None,
+                format!("needs at least 2 data rows, got {}", xs.len()),
+            ));
         }
         let columns = y.iter().map(|s| s.to_string()).zip(cols).collect();
         Self::from_columns(path, x_col.name, xs, columns, extrapolation)
@@ -233,7 +270,11 @@ impl Table {
                 // `as usize` saturates negatives and NaN to 0; the min keeps the last segment.
                 (f.floor().max(0.0) as usize).min(n - 2)
             }
-            None => self.x.partition_point(|&xi| xi <= x).saturating_sub(1).min(n - 2),
+            None => self
+                .x
+                .partition_point(|&xi| xi <= x)
+                .saturating_sub(1)
+                .min(n - 2),
         };
         let (x0, x1) = (self.x[i], self.x[i + 1]);
         let mut s = (x - x0) / (x1 - x0);
@@ -265,7 +306,9 @@ impl Table {
             .iter()
             .skip(col)
             .step_by(nc)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            })
     }
 }
 
@@ -293,7 +336,8 @@ mod tests {
     #[test]
     fn interpolates_with_units_and_policies() {
         let f = write("# comment\nalpha_deg,cl,cd\n0,0,1\n10,1,2\n20,1.5,4\n");
-        let t = Table::from_csv(f.path(), &[DEG, RAD], &["cd", "cl"], Extrapolation::Clamp).unwrap();
+        let t =
+            Table::from_csv(f.path(), &[DEG, RAD], &["cd", "cl"], Extrapolation::Clamp).unwrap();
         assert!(t.is_uniform());
         let x = 5f64.to_radians();
         assert_relative_eq!(t.eval(0, x), 1.5, epsilon = 1e-12);
@@ -319,8 +363,14 @@ mod tests {
         xn[10] += 0.01; // breaks uniformity
         for grid in [xs, xn] {
             let ys: Vec<f64> = grid.iter().map(|x| x * x).collect();
-            let t = Table::from_columns(Path::new("t"), "x", grid.clone(), vec![("y".into(), ys.clone())], Extrapolation::Linear)
-                .unwrap();
+            let t = Table::from_columns(
+                Path::new("t"),
+                "x",
+                grid.clone(),
+                vec![("y".into(), ys.clone())],
+                Extrapolation::Linear,
+            )
+            .unwrap();
             for k in 0..400 {
                 let q = -0.5 + k as f64 * 0.0137;
                 assert_relative_eq!(t.eval(0, q), brute(&grid, &ys, q), epsilon = 1e-12);
@@ -331,22 +381,43 @@ mod tests {
     #[test]
     fn errors_name_file_line_and_column() {
         let f = write("alpha_deg,cl,cd\n0,0,1\n10,x,2\n");
-        let e = Table::from_csv(f.path(), &[DEG], &["cl", "cd"], Extrapolation::Clamp).unwrap_err().to_string();
-        assert!(e.contains(":3: column cl: expected a finite number, got \"x\""), "{e}");
+        let e = Table::from_csv(f.path(), &[DEG], &["cl", "cd"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(":3: column cl: expected a finite number, got \"x\""),
+            "{e}"
+        );
         let f = write("alpha_deg,cl,cd\n0,0,1\n10,1,2\n5,1,1\n");
-        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
-        assert!(e.contains(":4: column alpha_deg: must be strictly increasing, got 5 after 10"), "{e}");
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(":4: column alpha_deg: must be strictly increasing, got 5 after 10"),
+            "{e}"
+        );
         let f = write("a,b\n0,1\n1,2\n");
-        let e = Table::from_csv(f.path(), &[DEG, RAD], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
-        assert!(e.contains(":1: header must name columns alpha_deg or alpha_rad and cl, got a,b"), "{e}");
+        let e = Table::from_csv(f.path(), &[DEG, RAD], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(":1: header must name columns alpha_deg or alpha_rad and cl, got a,b"),
+            "{e}"
+        );
         let f = write("alpha_deg,cl\n0,1\n");
-        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("at least 2 data rows, got 1"), "{e}");
         let f = write("");
-        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("empty table"), "{e}");
         let f = write("alpha_deg,cl\n0,1\n1,inf\n");
-        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp).unwrap_err().to_string();
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(":3: column cl: expected a finite number"), "{e}");
     }
 }

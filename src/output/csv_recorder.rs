@@ -46,11 +46,14 @@ impl std::fmt::Debug for CsvRecorder {
 impl CsvRecorder {
     /// Opens `dest` (under a temporary name) and writes the header: [`STATE_COLUMNS`] followed
     /// by `extra` columns.
-    pub fn create(dest: &Path, extra: &[&str]) -> Result<Self, OutputError> {
+    pub fn create<S: AsRef<str>>(dest: &Path, extra: &[S]) -> Result<Self, OutputError> {
         let (pending, file) = PendingFile::create(dest)?;
         let mut writer =
             csv::WriterBuilder::new().from_writer(BufWriter::with_capacity(1 << 16, file));
-        let header = STATE_COLUMNS.iter().chain(extra.iter());
+        let header = STATE_COLUMNS
+            .iter()
+            .copied()
+            .chain(extra.iter().map(|s| s.as_ref()));
         writer
             .write_record(header)
             .map_err(|e| OutputError::io(pending.temp_path(), "write", e.into()))?;

@@ -2,7 +2,7 @@
 //! checks for divergence and hands samples to observers.
 
 use crate::config::InputTiming;
-use crate::integrator::Method;
+use crate::integrator::{ButcherTableau, Method};
 use crate::output::OutputError;
 use crate::vehicle::{Inputs, State, StateVector, Vehicle};
 
@@ -66,13 +66,27 @@ pub trait Driver {
     /// held, or at each stage time otherwise. Must not allocate (it runs in the hot loop).
     fn inputs(&self, t: f64, x: &StateVector) -> Inputs;
 
-    /// Discrete update after each completed step (manoeuvre phases, events).
+    /// Discrete update after each completed step (manoeuvre phases, metrics).
     fn after_step(&mut self, _t: f64, _x: &StateVector) -> Flow {
         Flow::Continue
     }
 
-    /// Names of the extra CSV columns this driver records after the 14 state columns.
-    fn extra_columns(&self) -> Vec<&'static str> {
+    /// An event function g(t, x) whose sign change from negative to non-negative inside a step
+    /// is located by the runner (bisection on the step size, to [`EVENT_TOLERANCE_S`]); then
+    /// [`Driver::on_event`] runs at the located time and the step is completed from there.
+    /// `None` (the default) means no event is watched.
+    fn event(&self, _t: f64, _x: &StateVector) -> Option<f64> {
+        None
+    }
+
+    /// Called at a located event with the state just after the crossing; may change the state
+    /// (a reset) and the driver's own mode.
+    fn on_event(&mut self, _t: f64, _x: &mut StateVector) -> Flow {
+        Flow::Continue
+    }
+
+    /// Names of the extra CSV columns this driver records after the state and actuator columns.
+    fn extra_columns(&self) -> Vec<String> {
         Vec::new()
     }
 
@@ -80,7 +94,10 @@ pub trait Driver {
     fn extras(&self, _t: f64, _x: &StateVector, _inputs: &Inputs, _out: &mut [f64]) {}
 }
 
-/// One recorded sample.
+/// Width of the time bracket to which events are located, s.
+pub const EVENT_TOLERANCE_S: f64 = 1e-10;
+
+/// One sample, passed to observers after every step (and at t = 0).
 #[derive(Debug, Clone, Copy)]
 pub struct Sample<'a> {
     /// Time, s.
@@ -91,13 +108,15 @@ pub struct Sample<'a> {
     pub inputs: &'a Inputs,
     /// Medium indicator ζ: 1 in air, 0 in water.
     pub zeta: f64,
-    /// Values of the driver's extra columns.
+    /// Whether this sample is to be written (output decimation; the first and last always).
+    pub record: bool,
+    /// Values of the driver's extra columns (filled only when `record`).
     pub extras: &'a [f64],
 }
 
 /// Receives samples as the run goes (CSV writer, metrics, progress).
 pub trait Observer {
-    /// Called for every recorded sample.
+    /// Called for every sample.
     fn observe(&mut self, s: &Sample<'_>) -> Result<(), OutputError>;
 }
 
@@ -111,6 +130,16 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
 impl<O: Observer + ?Sized> Observer for &mut O {
     fn observe(&mut self, s: &Sample<'_>) -> Result<(), OutputError> {
         (**self).observe(s)
+    }
+}
+
+/// An observer that ignores every sample.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    fn observe(&mut self, _s: &Sample<'_>) -> Result<(), OutputError> {
+        Ok(())
     }
 }
 
@@ -177,8 +206,31 @@ pub enum RunError {
     Output(#[from] OutputError),
 }
 
-/// Runs from `x0` at t = 0 to the end time or until the driver stops, recording through
-/// `observer`. The order between steps is fixed: divergence check, driver update, recording.
+fn advance<D: Driver>(
+    vehicle: &Vehicle,
+    tableau: &ButcherTableau,
+    timing: InputTiming,
+    t: f64,
+    h: f64,
+    x: &StateVector,
+    driver: &D,
+) -> StateVector {
+    match timing {
+        InputTiming::Held => {
+            let u = driver.inputs(t, x);
+            vehicle.step(tableau, t, h, x, |_, _| u)
+        }
+        InputTiming::Stage => vehicle.step(tableau, t, h, x, |ts, xs| driver.inputs(ts, xs)),
+    }
+}
+
+/// Runs from `x0` at t = 0 to the end time or until the driver stops, passing every step to
+/// `observer`. Between steps, in this order: event location (if the driver watches one),
+/// divergence check, [`Driver::after_step`], observation.
+///
+/// Time is t_k = k·h (not accumulated). An event inside step k splits it at the located time
+/// t_e: the state is advanced to t_e, [`Driver::on_event`] runs, and the step is completed
+/// from t_e to t_{k+1}, so the time grid and the output rows stay on multiples of h.
 pub fn simulate<D: Driver, O: Observer>(
     vehicle: &Vehicle,
     settings: &RunSettings,
@@ -187,51 +239,94 @@ pub fn simulate<D: Driver, O: Observer>(
     observer: &mut O,
 ) -> Result<RunOutcome, RunError> {
     let tableau = settings.method.tableau();
+    let timing = settings.input_timing;
     let n = settings.steps();
     let mut extras = vec![0.0; driver.extra_columns().len()];
     let mut x = *x0;
-    let mut record =
-        |t: f64, x: &StateVector, driver: &D, observer: &mut O| -> Result<(), OutputError> {
-            let u = driver.inputs(t, x);
+    let mut observe = |t: f64, x: &StateVector, record: bool, driver: &D, observer: &mut O| {
+        let u = driver.inputs(t, x);
+        if record {
             driver.extras(t, x, &u, &mut extras);
-            observer.observe(&Sample {
-                t_s: t,
-                x,
-                inputs: &u,
-                zeta: vehicle.zeta(x),
-                extras: &extras,
-            })
-        };
-    record(0.0, &x, driver, observer)?;
+        }
+        observer.observe(&Sample {
+            t_s: t,
+            x,
+            inputs: &u,
+            zeta: vehicle.zeta(x),
+            record,
+            extras: &extras,
+        })
+    };
+    let diverged = |t_s: f64, last_t_s: f64, x: &StateVector| SimError::Diverged {
+        t_s,
+        last_t_s,
+        last_state: Box::new(*x),
+    };
+    observe(0.0, &x, true, driver, observer)?;
     for k in 0..n {
-        let t = settings.time(k);
-        let t_next = settings.time(k + 1);
-        let h = t_next - t;
-        let next = match settings.input_timing {
-            InputTiming::Held => {
-                let u = driver.inputs(t, &x);
-                vehicle.step(&tableau, t, h, &x, |_, _| u)
+        let t_end = settings.time(k + 1);
+        let mut t = settings.time(k);
+        let mut flow = Flow::Continue;
+        // The step, split at each located event (a few splits at most in practice).
+        loop {
+            let h = t_end - t;
+            let next = advance(vehicle, &tableau, timing, t, h, &x, driver);
+            if !next.iter().all(|v| v.is_finite()) {
+                return Err(diverged(t_end, t, &x).into());
             }
-            InputTiming::Stage => vehicle.step(&tableau, t, h, &x, |ts, xs| driver.inputs(ts, xs)),
-        };
-        if !next.iter().all(|v| v.is_finite()) {
-            return Err(SimError::Diverged {
-                t_s: t_next,
-                last_t_s: t,
-                last_state: Box::new(x),
+            let crossed = match (driver.event(t, &x), driver.event(t_end, &next)) {
+                (Some(g0), Some(g1)) => g0 < 0.0 && g1 >= 0.0,
+                _ => false,
+            };
+            if !crossed {
+                x = next;
+                t = t_end;
+                break;
             }
-            .into());
+            // Bisect on the step size: g(t + lo) < 0 <= g(t + hi).
+            let (mut lo, mut hi) = (0.0, h);
+            let mut x_hi = next;
+            while hi - lo > EVENT_TOLERANCE_S {
+                let mid = 0.5 * (lo + hi);
+                let xm = advance(vehicle, &tableau, timing, t, mid, &x, driver);
+                if driver.event(t + mid, &xm).is_some_and(|g| g >= 0.0) {
+                    hi = mid;
+                    x_hi = xm;
+                } else {
+                    lo = mid;
+                }
+            }
+            if !x_hi.iter().all(|v| v.is_finite()) {
+                return Err(diverged(t + hi, t, &x).into());
+            }
+            x = x_hi;
+            t += hi;
+            flow = driver.on_event(t, &mut x);
+            if flow == Flow::Stop {
+                break;
+            }
+            if t_end - t <= EVENT_TOLERANCE_S {
+                t = t_end;
+                break;
+            }
         }
-        x = next;
-        let flow = driver.after_step(t_next, &x);
+        if flow != Flow::Stop {
+            flow = driver.after_step(t_end, &x);
+        }
+        // t is the time of x: t_end, or an event time when the driver stopped there.
+        let t_now = t;
         let last = k + 1 == n || flow == Flow::Stop;
-        if last || (k + 1) % settings.decimation == 0 {
-            record(t_next, &x, driver, observer)?;
-        }
+        observe(
+            t_now,
+            &x,
+            last || (k + 1) % settings.decimation == 0,
+            driver,
+            observer,
+        )?;
         if flow == Flow::Stop {
             return Ok(RunOutcome {
                 reason: StopReason::Requested,
-                t_s: t_next,
+                t_s: t_now,
                 state: x,
                 steps: k + 1,
             });

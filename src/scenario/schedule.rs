@@ -1,6 +1,8 @@
 //! The `schedule` scenario kind: open-loop inputs as functions of time.
 
 use super::runner::Driver;
+use super::signal::Signal;
+use crate::actuators::{MAX_SURFACES, MAX_THRUSTERS};
 use crate::config::WrenchFrame;
 use crate::vehicle::{Inputs, StateVector};
 use nalgebra::Vector6;
@@ -46,17 +48,64 @@ where
     }
 }
 
-/// Inputs of a `schedule` scenario: an external wrench on a time schedule.
+/// Time-scheduled commands for the vehicle's actuators: one optional [`Signal`] per control
+/// surface (rad) and per thruster (V), in the vehicle's order.
+#[derive(Debug, Clone, Default)]
+pub struct ActuatorSchedule {
+    surfaces_rad: [Option<Signal>; MAX_SURFACES],
+    thrusters_v: [Option<Signal>; MAX_THRUSTERS],
+}
+
+impl ActuatorSchedule {
+    /// Sets the signal of surface `k` (rad).
+    pub fn set_surface(&mut self, k: usize, s: Signal) {
+        self.surfaces_rad[k] = Some(s);
+    }
+
+    /// Sets the signal of thruster `k` (V).
+    pub fn set_thruster(&mut self, k: usize, s: Signal) {
+        self.thrusters_v[k] = Some(s);
+    }
+
+    /// Writes the commands at time `t` into `inputs` (unscheduled actuators stay at zero).
+    #[inline]
+    pub fn apply(&self, t: f64, inputs: &mut Inputs) {
+        for (u, s) in inputs.surfaces_rad.iter_mut().zip(&self.surfaces_rad) {
+            if let Some(s) = s {
+                *u = s.at(t);
+            }
+        }
+        for (u, s) in inputs.thrusters_v.iter_mut().zip(&self.thrusters_v) {
+            if let Some(s) = s {
+                *u = s.at(t);
+            }
+        }
+    }
+}
+
+/// Inputs of a `schedule` scenario: an external wrench and actuator commands on time
+/// schedules.
 #[derive(Debug, Clone)]
 pub struct Schedule {
     frame: WrenchFrame,
     wrench: Option<PiecewiseLinear<Vector6<f64>>>,
+    actuators: ActuatorSchedule,
 }
 
 impl Schedule {
     /// A schedule with an optional piecewise-linear wrench in the given frame.
     pub fn new(frame: WrenchFrame, wrench: Option<PiecewiseLinear<Vector6<f64>>>) -> Self {
-        Self { frame, wrench }
+        Self {
+            frame,
+            wrench,
+            actuators: ActuatorSchedule::default(),
+        }
+    }
+
+    /// Adds actuator commands.
+    pub fn with_actuators(mut self, actuators: ActuatorSchedule) -> Self {
+        self.actuators = actuators;
+        self
     }
 
     /// The wrench at `t` in the schedule's frame.
@@ -70,7 +119,7 @@ impl Schedule {
 impl Driver for Schedule {
     fn inputs(&self, t: f64, _x: &StateVector) -> Inputs {
         let w = self.wrench_at(t);
-        match self.frame {
+        let mut u = match self.frame {
             WrenchFrame::Body => Inputs {
                 wrench_b: w,
                 ..Inputs::default()
@@ -79,22 +128,30 @@ impl Driver for Schedule {
                 wrench_n: w,
                 ..Inputs::default()
             },
-        }
+        };
+        self.actuators.apply(t, &mut u);
+        u
     }
 
-    fn extra_columns(&self) -> Vec<&'static str> {
-        match self.frame {
-            WrenchFrame::Body => vec![
+    fn extra_columns(&self) -> Vec<String> {
+        if self.wrench.is_none() {
+            return Vec::new();
+        }
+        let names: [&str; 6] = match self.frame {
+            WrenchFrame::Body => [
                 "fx_b_n", "fy_b_n", "fz_b_n", "mx_b_n_m", "my_b_n_m", "mz_b_n_m",
             ],
-            WrenchFrame::Ned => vec![
+            WrenchFrame::Ned => [
                 "fx_n_n", "fy_n_n", "fz_n_n", "mx_n_n_m", "my_n_n_m", "mz_n_n_m",
             ],
-        }
+        };
+        names.iter().map(|s| s.to_string()).collect()
     }
 
     fn extras(&self, t: f64, _x: &StateVector, _inputs: &Inputs, out: &mut [f64]) {
-        out.copy_from_slice(self.wrench_at(t).as_slice());
+        if self.wrench.is_some() {
+            out.copy_from_slice(self.wrench_at(t).as_slice());
+        }
     }
 }
 

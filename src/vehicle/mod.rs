@@ -214,7 +214,11 @@ impl Vehicle {
     /// Adds control surfaces and thrusters (at most [`MAX_SURFACES`] and [`MAX_THRUSTERS`];
     /// extra entries are a programming error and are dropped with a debug assertion; the config
     /// layer reports them as input errors first).
-    pub fn with_actuators(mut self, mut surfaces: Vec<ControlSurface>, mut thrusters: Vec<Thruster>) -> Self {
+    pub fn with_actuators(
+        mut self,
+        mut surfaces: Vec<ControlSurface>,
+        mut thrusters: Vec<Thruster>,
+    ) -> Self {
         debug_assert!(surfaces.len() <= MAX_SURFACES && thrusters.len() <= MAX_THRUSTERS);
         surfaces.truncate(MAX_SURFACES);
         thrusters.truncate(MAX_THRUSTERS);
@@ -271,7 +275,8 @@ impl Vehicle {
         let r_nb = rotation_from_wxyz(quaternion_of(x));
         let nu = nu_of(x);
         let mut loads = Loads {
-            coriolis: -(self.hull.rigid_body().coriolis_wrench(&nu) + self.hull.added_mass().coriolis_wrench(&nu)),
+            coriolis: -(self.hull.rigid_body().coriolis_wrench(&nu)
+                + self.hull.added_mass().coriolis_wrench(&nu)),
             damping: -self.hull.damping().wrench(&nu),
             restoring: -self.hull.restoring().g(&r_nb),
             external: self.external_wrench(&r_nb, inputs),
@@ -336,7 +341,14 @@ impl Vehicle {
     /// One integrator step of size `h` from `(t, x)`, with `inputs(t_stage, x_stage)` giving the
     /// inputs at each stage; the quaternion is renormalised afterwards.
     #[inline]
-    pub fn step<F>(&self, tableau: &ButcherTableau, t: f64, h: f64, x: &StateVector, mut inputs: F) -> StateVector
+    pub fn step<F>(
+        &self,
+        tableau: &ButcherTableau,
+        t: f64,
+        h: f64,
+        x: &StateVector,
+        mut inputs: F,
+    ) -> StateVector
     where
         F: FnMut(f64, &StateVector) -> Inputs,
     {
@@ -364,5 +376,8 @@ impl Vehicle {
 
 #[inline]
 fn split(nu: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    (Vector3::new(nu[0], nu[1], nu[2]), Vector3::new(nu[3], nu[4], nu[5]))
+    (
+        Vector3::new(nu[0], nu[1], nu[2]),
+        Vector3::new(nu[3], nu[4], nu[5]),
+    )
 }

@@ -1,0 +1,140 @@
+//! `acutus estimate`: model parameters from data. `estimate damping` fits damping coefficients
+//! to a CFD table (see [`crate::estimate`]).
+
+use super::CliError;
+use crate::estimate::{FitModel, FitOptions, fit_file};
+use crate::output::{OutputError, PendingFile};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `acutus estimate`.
+#[derive(Debug, clap::Args)]
+pub struct EstimateArgs {
+    /// What to estimate.
+    #[command(subcommand)]
+    pub what: EstimateCommand,
+}
+
+/// Subcommands of `acutus estimate`.
+#[derive(Debug, clap::Subcommand)]
+pub enum EstimateCommand {
+    /// Fit damping coefficients F_i = -(L nu_j + Q nu_j|nu_j|), per force i, motion axis j and
+    /// sign of nu_j, to a CFD table; print L, Q, R² and RMS residual per term and write a
+    /// `[damping]` section for vehicle.toml.
+    ///
+    /// The table is a CSV with header `axis,velocity,x_n,y_n,z_n,k_n_m,m_n_m,n_n_m` (one row
+    /// per CFD run; see docs/cfd-table.md). Without -o the TOML section is printed after the
+    /// report.
+    ///
+    /// Example: acutus estimate damping cfd/hull.csv -o damping.toml
+    Damping(EstimateDampingArgs),
+}
+
+/// Arguments of `acutus estimate damping`.
+#[derive(Debug, clap::Args)]
+pub struct EstimateDampingArgs {
+    /// CFD table (CSV).
+    pub table: PathBuf,
+    /// Write the `[damping]` section to this file (replaced atomically).
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Fit only the diagonal terms X_u, Y_v, ..., N_r; cross-coupling terms are zero.
+    #[arg(long)]
+    pub diagonal: bool,
+    /// Fit only the linear coefficients L (Q = 0).
+    #[arg(long, conflicts_with = "quadratic_only")]
+    pub linear_only: bool,
+    /// Fit only the quadratic coefficients Q (L = 0).
+    #[arg(long)]
+    pub quadratic_only: bool,
+}
+
+pub(super) fn estimate(a: EstimateArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    match a.what {
+        EstimateCommand::Damping(d) => damping(d, out),
+    }
+}
+
+fn damping(a: EstimateDampingArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let model = if a.linear_only {
+        FitModel::LinearOnly
+    } else if a.quadratic_only {
+        FitModel::QuadraticOnly
+    } else {
+        FitModel::LinearAndQuadratic
+    };
+    let options = FitOptions {
+        model,
+        diagonal: a.diagonal,
+    };
+    let fit = fit_file(&a.table, &options)?;
+    let toml = fit.to_toml();
+    // Write the file before printing, so a closed stdout cannot lose it.
+    if let Some(path) = &a.output {
+        write_atomically(path, &toml).map_err(crate::Error::from)?;
+    }
+    out.write_all(fit.report().as_bytes())?;
+    match &a.output {
+        Some(path) => writeln!(out, "\nwrote {}", path.display())?,
+        None => write!(out, "\n{toml}")?,
+    }
+    Ok(())
+}
+
+fn write_atomically(path: &Path, text: &str) -> Result<(), OutputError> {
+    let (pending, mut file) = PendingFile::create(path)?;
+    file.write_all(text.as_bytes())
+        .and_then(|_| file.sync_all())
+        .map_err(|e| OutputError::io(pending.temp_path(), "write", e))?;
+    drop(file);
+    pending.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::cli::{Cli, run};
+    use clap::Parser;
+
+    #[test]
+    fn writes_the_section_and_prints_the_report() {
+        let dir = tempfile::tempdir().unwrap();
+        let table = dir.path().join("cfd.csv");
+        std::fs::write(
+            &table,
+            "axis,velocity,x_n,y_n,z_n,k_n_m,m_n_m,n_n_m\n\
+             u,0.5,-1.75,0,0,0,0,0\nu,1,-5,0,0,0,0,0\nu,-0.5,1.75,0,0,0,0,0\nu,-1,5,0,0,0,0,0\n",
+        )
+        .unwrap();
+        let dest = dir.path().join("damping.toml");
+        let cli = Cli::try_parse_from([
+            "acutus".as_ref(),
+            "estimate".as_ref(),
+            "damping".as_ref(),
+            table.as_os_str(),
+            "-o".as_ref(),
+            dest.as_os_str(),
+            "--diagonal".as_ref(),
+        ])
+        .unwrap();
+        let mut out = Vec::new();
+        run(cli, &mut out).unwrap();
+        let out = String::from_utf8(out).unwrap();
+        assert!(out.contains("X_u"), "{out}");
+        assert!(out.contains("wrote "), "{out}");
+        let written = std::fs::read_to_string(&dest).unwrap();
+        assert!(written.starts_with("# Fitted by `acutus estimate damping`"));
+        assert!(written.contains("[damping]\nlinear_si = [\n"), "{written}");
+        // Only the destination remains: the temporary file was renamed.
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+
+        let both = Cli::try_parse_from([
+            "acutus",
+            "estimate",
+            "damping",
+            "t.csv",
+            "--linear-only",
+            "--quadratic-only",
+        ]);
+        assert!(both.is_err());
+    }
+}

@@ -1,0 +1,462 @@
+//! Validation of scenario files into [`Scenario`]s: common settings, the initial state, and
+//! each kind's cases.
+
+use super::manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
+use super::schedule::{ActuatorSchedule, PiecewiseLinear, Schedule};
+use super::signal::{Breakpoints, Signal};
+use super::{Case, Plan, RunSettings, Scenario};
+use crate::actuators::MAX_SURFACES;
+use crate::config::{
+    ConfigError, Interpolation, Overrides, ScenarioConfig, ScenarioKind, SignalConfig, Source,
+    VehicleConfig,
+};
+use crate::math::EulerZyx;
+use crate::vehicle::{State, Vehicle};
+use nalgebra::{Vector3, Vector6};
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+pub(super) fn load(path: &Path, overrides: &Overrides) -> Result<Scenario, ConfigError> {
+    let src = Source::load(path)?;
+    let mut cfg: ScenarioConfig = src.parse()?;
+    if let Some(dt) = overrides.dt_s {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ConfigError::Invalid {
+                path: PathBuf::from("command line"),
+                line: None,
+                key: "--dt".into(),
+                constraint: "a finite number of seconds > 0".into(),
+                value: dt.to_string(),
+            });
+        }
+        cfg.dt_s = dt;
+    }
+    from_config(&cfg, &src, overrides)
+}
+
+/// Validates a parsed scenario file (`src` gives the path and line numbers).
+pub(super) fn from_config(
+    cfg: &ScenarioConfig,
+    src: &Source,
+    overrides: &Overrides,
+) -> Result<Scenario, ConfigError> {
+    cfg.check_common(src)?;
+    let vehicle_path = overrides
+        .vehicle
+        .clone()
+        .unwrap_or_else(|| src.resolve(&cfg.vehicle));
+    if overrides.vehicle.is_none() && !vehicle_path.is_file() {
+        return Err(src.invalid(
+            "vehicle",
+            "the path of an existing vehicle file (relative to the scenario file)",
+            format!("{:?} (looked for {})", cfg.vehicle, vehicle_path.display()),
+        ));
+    }
+    let (vcfg, vsrc) = VehicleConfig::load(&vehicle_path)?;
+    let vehicle = vcfg.build(&vsrc)?;
+
+    let ini = &cfg.initial;
+    let euler = match (ini.euler_deg, ini.euler_rad) {
+        (Some(d), _) => EulerZyx::from_degrees(d[0], d[1], d[2]),
+        (None, Some(r)) => EulerZyx {
+            roll: r[0],
+            pitch: r[1],
+            yaw: r[2],
+        },
+        (None, None) => EulerZyx::default(),
+    };
+    let mut initial = State::at_rest(Vector3::from(ini.position_m), euler);
+    initial.v_b_m_s = Vector3::from(ini.velocity_m_s);
+    initial.omega_b_rad_s = Vector3::from(ini.angular_velocity_rad_s);
+
+    let settings = RunSettings {
+        method: cfg.integrator,
+        dt_s: cfg.dt_s,
+        duration_s: cfg.duration_s,
+        input_timing: cfg.input_timing,
+        decimation: cfg.output.decimation,
+    };
+    let name = cfg.name.clone().unwrap_or_else(|| {
+        src.path()
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scenario")
+            .to_string()
+    });
+    check_sections(cfg, src)?;
+    let ctx = Ctx {
+        src,
+        vehicle: &vehicle,
+    };
+    let cases = match cfg.kind {
+        ScenarioKind::Schedule => {
+            let sc = cfg.schedule.clone().unwrap_or_default();
+            let mut ts = Vec::with_capacity(sc.wrench.len());
+            let mut ws = Vec::with_capacity(sc.wrench.len());
+            for (i, p) in sc.wrench.iter().enumerate() {
+                let key = format!("schedule.wrench[{i}].t_s");
+                if p.t_s < 0.0 {
+                    return Err(src.invalid(&key, ">= 0", p.t_s));
+                }
+                if let Some(&prev) = ts.last()
+                    && p.t_s <= prev
+                {
+                    return Err(src.invalid(
+                        &key,
+                        format!("> the previous point's t_s ({prev} s)"),
+                        p.t_s,
+                    ));
+                }
+                ts.push(p.t_s);
+                let (f, m) = (p.force_n, p.moment_n_m);
+                ws.push(Vector6::new(f[0], f[1], f[2], m[0], m[1], m[2]));
+            }
+            let wrench = (!ts.is_empty()).then(|| PiecewiseLinear::new(ts, ws));
+            let mut act = ActuatorSchedule::default();
+            ctx.surface_signals(&mut act, "schedule.surface_deg", &sc.surface_deg)?;
+            ctx.thruster_signals(&mut act, "schedule", &sc.thruster_v, &sc.thruster_fraction)?;
+            vec![Case {
+                name: name.clone(),
+                parameters: json!({}),
+                plan: Plan::Schedule(Schedule::new(sc.wrench_frame, wrench).with_actuators(act)),
+            }]
+        }
+        ScenarioKind::Pitch => {
+            let p = cfg.pitch.as_ref().expect("checked by check_sections");
+            let mut act = ActuatorSchedule::default();
+            ctx.constant_thrust(&mut act, "pitch", p.thruster_v, p.thruster_fraction)?;
+            let mask = ctx.surfaces("pitch.surface", p.surface.as_deref().unwrap_or("flap"))?;
+            let sig = ctx
+                .signal("pitch.flap_deg", &p.flap_deg)?
+                .scaled(1f64.to_radians());
+            for (k, on) in mask.iter().enumerate() {
+                if *on {
+                    act.set_surface(k, sig.clone());
+                }
+            }
+            vec![Case {
+                name: name.clone(),
+                parameters: json!({}),
+                plan: Plan::Schedule(Schedule::new(Default::default(), None).with_actuators(act)),
+            }]
+        }
+        ScenarioKind::Zigzag => {
+            let z = cfg.zigzag.as_ref().expect("checked by check_sections");
+            crate::config::positive(src, "zigzag.rudder_deg", z.rudder_deg)?;
+            crate::config::positive(src, "zigzag.heading_switch_deg", z.heading_switch_deg)?;
+            let mut act = ActuatorSchedule::default();
+            ctx.constant_thrust(&mut act, "zigzag", z.thruster_v, z.thruster_fraction)?;
+            let mask = ctx.surfaces("zigzag.surface", z.surface.as_deref().unwrap_or("rudder"))?;
+            let window = z
+                .metrics_window_s
+                .unwrap_or([20f64.min(cfg.duration_s), cfg.duration_s]);
+            if !(window[0] >= 0.0 && window[0] < window[1]) {
+                return Err(src.invalid(
+                    "zigzag.metrics_window_s",
+                    "[t0, t1] with 0 <= t0 < t1",
+                    format!("{window:?}"),
+                ));
+            }
+            vec![Case {
+                name: name.clone(),
+                parameters: json!({
+                    "rudder_deg": z.rudder_deg,
+                    "heading_switch_deg": z.heading_switch_deg,
+                    "thruster_v": ctx.first_thruster_v(&act),
+                }),
+                plan: Plan::Zigzag(Zigzag::new(
+                    act,
+                    mask,
+                    z.rudder_deg.to_radians(),
+                    z.heading_switch_deg.to_radians(),
+                    z.reversal,
+                    (window[0], window[1]),
+                    euler.yaw,
+                )),
+            }]
+        }
+        ScenarioKind::TurningCircle => {
+            let tc = cfg
+                .turning_circle
+                .as_ref()
+                .expect("checked by check_sections");
+            if tc.rudder_deg.is_empty() {
+                return Err(src.invalid(
+                    "turning_circle.rudder_deg",
+                    "a non-empty list of rudder angles",
+                    "[]",
+                ));
+            }
+            let mut act = ActuatorSchedule::default();
+            ctx.constant_thrust(
+                &mut act,
+                "turning_circle",
+                tc.thruster_v,
+                tc.thruster_fraction,
+            )?;
+            let mask = ctx.surfaces(
+                "turning_circle.surface",
+                tc.surface.as_deref().unwrap_or("rudder"),
+            )?;
+            let x0 = initial.to_vector();
+            let mut cases = Vec::with_capacity(tc.rudder_deg.len());
+            for (i, &d) in tc.rudder_deg.iter().enumerate() {
+                if tc.rudder_deg[..i].contains(&d) {
+                    return Err(src.invalid(
+                        &format!("turning_circle.rudder_deg[{i}]"),
+                        "distinct from the other angles (each is a case)",
+                        d,
+                    ));
+                }
+                cases.push(Case {
+                    name: format!("{name}-rudder-{}deg", fmt_angle(d)),
+                    parameters: json!({
+                        "rudder_deg": d,
+                        "thruster_v": ctx.first_thruster_v(&act),
+                    }),
+                    plan: Plan::TurningCircle(TurningCircle::new(
+                        act.clone(),
+                        mask,
+                        d.to_radians(),
+                        &x0,
+                    )),
+                });
+            }
+            cases
+        }
+    };
+
+    Ok(Scenario {
+        name,
+        kind: cfg.kind,
+        vehicle_path,
+        vehicle,
+        settings,
+        initial,
+        cases,
+    })
+}
+
+/// `35` → "35", `-7.5` → "m7.5" (file-name friendly).
+fn fmt_angle(d: f64) -> String {
+    let s = format!("{}", d.abs());
+    if d < 0.0 { format!("m{s}") } else { s }
+}
+
+/// Exactly the kind's own section is present.
+fn check_sections(cfg: &ScenarioConfig, src: &Source) -> Result<(), ConfigError> {
+    let present = [
+        ("schedule", cfg.schedule.is_some(), ScenarioKind::Schedule),
+        ("zigzag", cfg.zigzag.is_some(), ScenarioKind::Zigzag),
+        (
+            "turning_circle",
+            cfg.turning_circle.is_some(),
+            ScenarioKind::TurningCircle,
+        ),
+        ("pitch", cfg.pitch.is_some(), ScenarioKind::Pitch),
+    ];
+    for (key, there, kind) in present {
+        if there && kind != cfg.kind {
+            return Err(src.invalid(
+                key,
+                format!(
+                    "absent for kind = \"{}\" (it belongs to kind = \"{key}\")",
+                    cfg.kind.as_str()
+                ),
+                "a [".to_string() + key + "] section",
+            ));
+        }
+        if !there && kind == cfg.kind && kind != ScenarioKind::Schedule {
+            return Err(src.invalid(key, format!("present for kind = \"{key}\""), "missing"));
+        }
+    }
+    Ok(())
+}
+
+struct Ctx<'a> {
+    src: &'a Source,
+    vehicle: &'a Vehicle,
+}
+
+impl Ctx<'_> {
+    fn signal(&self, key: &str, s: &SignalConfig) -> Result<Signal, ConfigError> {
+        match (&s.value, &s.points) {
+            (Some(v), None) => Ok(Signal::Constant(*v)),
+            (None, Some(points)) => {
+                if let Some((i, p)) = points.iter().enumerate().find(|(_, p)| p[0] < 0.0) {
+                    return Err(self.src.invalid(
+                        &format!("{key}.points[{i}]"),
+                        "a time >= 0 s",
+                        p[0],
+                    ));
+                }
+                let b = Breakpoints::new(points).ok_or_else(|| {
+                    self.src.invalid(
+                        &format!("{key}.points"),
+                        "a non-empty list of [t_s, value] with strictly increasing t_s",
+                        format!("{points:?}"),
+                    )
+                })?;
+                Ok(match s.interpolation {
+                    Interpolation::Linear => Signal::Linear(b),
+                    Interpolation::Step => Signal::Step(b),
+                })
+            }
+            (Some(_), Some(_)) => Err(self.src.invalid(
+                &format!("{key}.value"),
+                "given alone (points is also given; keep one)",
+                "both",
+            )),
+            (None, None) => Err(self
+                .src
+                .invalid(key, "given `value` or `points`", "neither")),
+        }
+    }
+
+    /// Surfaces matching a name, or every surface of a kind.
+    fn surfaces(&self, key: &str, target: &str) -> Result<SurfaceMask, ConfigError> {
+        let mut mask = [false; MAX_SURFACES];
+        let surfaces = self.vehicle.surfaces();
+        for (k, s) in surfaces.iter().enumerate() {
+            mask[k] = s.name() == target
+                || (s.kind().as_str() == target && !surfaces.iter().any(|o| o.name() == target));
+        }
+        if !mask.iter().any(|m| *m) {
+            let names: Vec<&str> = surfaces.iter().map(|s| s.name()).collect();
+            return Err(self.src.invalid(
+                key,
+                format!(
+                    "a control surface of the vehicle: one of [{}] or a kind (rudder, flap)",
+                    names.join(", ")
+                ),
+                format!("{target:?}"),
+            ));
+        }
+        Ok(mask)
+    }
+
+    fn surface_signals(
+        &self,
+        act: &mut ActuatorSchedule,
+        key: &str,
+        map: &BTreeMap<String, SignalConfig>,
+    ) -> Result<(), ConfigError> {
+        for (target, sc) in map {
+            let k = format!("{key}.{target}");
+            let mask = self.surfaces(&k, target)?;
+            let sig = self.signal(&k, sc)?.scaled(1f64.to_radians());
+            for (i, on) in mask.iter().enumerate() {
+                if *on {
+                    act.set_surface(i, sig.clone());
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn thrusters(&self, key: &str, target: &str) -> Result<Vec<usize>, ConfigError> {
+        let ths = self.vehicle.thrusters();
+        let idx: Vec<usize> = (0..ths.len())
+            .filter(|&k| target == "all" || ths[k].name() == target)
+            .collect();
+        if idx.is_empty() {
+            let names: Vec<&str> = ths.iter().map(|t| t.name()).collect();
+            return Err(self.src.invalid(
+                key,
+                format!(
+                    "a thruster of the vehicle: one of [{}] or `all`",
+                    names.join(", ")
+                ),
+                format!("{target:?}"),
+            ));
+        }
+        Ok(idx)
+    }
+
+    fn thruster_signals(
+        &self,
+        act: &mut ActuatorSchedule,
+        section: &str,
+        volts: &BTreeMap<String, SignalConfig>,
+        fractions: &BTreeMap<String, SignalConfig>,
+    ) -> Result<(), ConfigError> {
+        for (target, sc) in volts {
+            let k = format!("{section}.thruster_v.{target}");
+            if fractions.contains_key(target) {
+                return Err(self.src.invalid(
+                    &k,
+                    format!("given alone ({section}.thruster_fraction.{target} is also given)"),
+                    "both",
+                ));
+            }
+            let sig = self.signal(&k, sc)?;
+            for i in self.thrusters(&k, target)? {
+                act.set_thruster(i, sig.clone());
+            }
+        }
+        for (target, sc) in fractions {
+            let k = format!("{section}.thruster_fraction.{target}");
+            let sig = self.signal(&k, sc)?;
+            for i in self.thrusters(&k, target)? {
+                act.set_thruster(i, sig.scaled(self.vehicle.thrusters()[i].max_command_v()));
+            }
+        }
+        Ok(())
+    }
+
+    /// A constant command on every thruster, from volts or a fraction of V_max.
+    fn constant_thrust(
+        &self,
+        act: &mut ActuatorSchedule,
+        section: &str,
+        volts: Option<f64>,
+        fraction: Option<f64>,
+    ) -> Result<(), ConfigError> {
+        let ths = self.vehicle.thrusters();
+        if ths.is_empty() {
+            return Err(self.src.invalid(
+                section,
+                "used with a vehicle that has a [[thruster]]",
+                format!("vehicle {:?} has none", self.vehicle.name()),
+            ));
+        }
+        for (k, th) in ths.iter().enumerate() {
+            let v = match (volts, fraction) {
+                (Some(v), None) => v,
+                (None, Some(f)) => {
+                    if !(-1.0..=1.0).contains(&f) {
+                        return Err(self.src.invalid(
+                            &format!("{section}.thruster_fraction"),
+                            "in [-1, 1]",
+                            f,
+                        ));
+                    }
+                    f * th.max_command_v()
+                }
+                (Some(_), Some(_)) => {
+                    return Err(self.src.invalid(
+                        &format!("{section}.thruster_fraction"),
+                        format!("given alone ({section}.thruster_v is also given; keep one)"),
+                        "both",
+                    ));
+                }
+                (None, None) => {
+                    return Err(self.src.invalid(
+                        section,
+                        "given thruster_v or thruster_fraction",
+                        "neither",
+                    ));
+                }
+            };
+            act.set_thruster(k, Signal::Constant(v));
+        }
+        Ok(())
+    }
+
+    fn first_thruster_v(&self, act: &ActuatorSchedule) -> f64 {
+        let mut u = crate::vehicle::Inputs::default();
+        act.apply(0.0, &mut u);
+        u.thrusters_v[0]
+    }
+}
