@@ -98,3 +98,18 @@ pub fn surge_decay_body(mass_kg: f64, x_udot_kg: f64, x_u_n_s_m: f64) -> Vehicle
 pub fn at_rest_at_depth(z_m: f64) -> StateVector {
     State::at_rest(Vector3::new(0.0, 0.0, z_m), EulerZyx::default()).to_vector()
 }
+
+/// The buoyant cylinder's state in motion: 5 m deep, rolled 10°, pitched -20°, heading 30°,
+/// moving `[u, v, w] = [0.8, -0.1, 0.2]` m/s and turning `[p, q, r] = [0.3, -0.2, 0.4]` rad/s.
+/// Every ν component is nonzero, so every term of the derivative (C_RB, C_A, both signs of the
+/// damping, the restoring moment of the tilted CB) does work; benches and the allocation test
+/// use it so that no branch is skipped.
+pub fn cylinder_in_motion() -> StateVector {
+    let mut s = State::at_rest(
+        Vector3::new(0.0, 0.0, 5.0),
+        EulerZyx::from_degrees(10.0, -20.0, 30.0),
+    );
+    s.v_b_m_s = Vector3::new(0.8, -0.1, 0.2);
+    s.omega_b_rad_s = Vector3::new(0.3, -0.2, 0.4);
+    s.to_vector()
+}

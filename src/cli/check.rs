@@ -104,6 +104,63 @@ fn describe_vehicle(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
         on_off(rb.coriolis()),
         on_off(hull.added_mass().coriolis())
     )?;
+    let (p, nu) = crate::hydro::worst_dissipation(hull.damping(), 3.0, 3.0, 7);
+    if p >= 0.0 {
+        writeln!(
+            out,
+            "  damping: dissipative on the grid |u,v,w| <= 3 m/s, |p,q,r| <= 3 rad/s (min nu'D(nu)nu = {p:.4} W)"
+        )?;
+    } else {
+        writeln!(
+            out,
+            "  damping: NOT dissipative: nu'D(nu)nu = {p:.4} W < 0 at nu = [{}]",
+            nu.iter()
+                .map(|v| format!("{v:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )?;
+    }
+    for s in v.surfaces() {
+        let (lo, hi) = s.limits_rad();
+        let (hinge_pt, arm, rot) = s.arm();
+        writeln!(
+            out,
+            "  control surface {} ({}): area {} m^2, centre of pressure {} m (hinge point {}, arm {}, turning with {}), hinge axis {}, limits [{:.1}, {:.1}] deg, table {}",
+            s.name(),
+            s.kind().as_str(),
+            s.area_m2(),
+            v3(&s.r_cp_m()),
+            v3(&hinge_pt),
+            v3(&arm),
+            match rot {
+                crate::actuators::CpArm::Deflection => "the deflection",
+                crate::actuators::CpArm::FlowAngleEq9 => "the flow angle (paper eq. 9)",
+            },
+            v3(&s.hinge()),
+            lo.to_degrees(),
+            hi.to_degrees(),
+            s.coefficients().source().display()
+        )?;
+    }
+    for t in v.thrusters() {
+        let vmax = t.max_command_v();
+        let (fwd, _) = t.thrust_torque(vmax);
+        let (rev, _) = t.thrust_torque(-vmax);
+        writeln!(
+            out,
+            "  thruster {}: position {} m, direction {}, command +/-{} V, thrust {:.2} N at +{} V and {:.2} N at -{} V, lag {} s, table {}",
+            t.name(),
+            v3(&t.r_m()),
+            v3(&t.axis()),
+            vmax,
+            fwd,
+            vmax,
+            rev,
+            vmax,
+            t.time_constant_s(),
+            t.table().source().display()
+        )?;
+    }
     Ok(())
 }
 

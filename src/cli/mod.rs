@@ -46,7 +46,7 @@ pub enum Command {
 pub struct RunArgs {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
-    /// Output directory (default: out/<scenario name>).
+    /// Output directory (default: `out/<scenario name>`).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Use this vehicle file instead of the one the scenario names.

@@ -99,6 +99,47 @@ impl Damping {
     }
 }
 
+/// The smallest power νᵀD(ν)ν over a grid of `n` points per axis (n ≥ 2) spanning
+/// ±`max_linear_m_s` in u, v, w and ±`max_angular_rad_s` in p, q, r, and the ν where it occurs.
+/// A negative value means the damping adds energy somewhere on the grid. n⁶ evaluations.
+pub fn worst_dissipation(
+    damping: &Damping,
+    max_linear_m_s: f64,
+    max_angular_rad_s: f64,
+    n: usize,
+) -> (f64, Vector6<f64>) {
+    let n = n.max(2);
+    let axis = |k: usize, max: f64| -max + 2.0 * max * k as f64 / (n - 1) as f64;
+    let mut worst = (f64::INFINITY, Vector6::zeros());
+    let mut idx = [0usize; 6];
+    loop {
+        let nu = Vector6::from_fn(|i, _| {
+            let max = if i < 3 {
+                max_linear_m_s
+            } else {
+                max_angular_rad_s
+            };
+            axis(idx[i], max)
+        });
+        let p = nu.dot(&damping.wrench(&nu));
+        if p < worst.0 {
+            worst = (p, nu);
+        }
+        let mut i = 0;
+        loop {
+            idx[i] += 1;
+            if idx[i] < n {
+                break;
+            }
+            idx[i] = 0;
+            i += 1;
+            if i == 6 {
+                return worst;
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,6 +176,15 @@ mod tests {
         let back = d.wrench(&Vector6::new(-1.0, 0.0, 0.0, 0.0, 0.0, 0.0));
         assert_eq!((fwd[0], fwd[2]), (1.0, 0.5));
         assert_eq!((back[0], back[2]), (-5.0, 0.0));
+    }
+
+    #[test]
+    fn grid_search_finds_energy_adding_cross_terms() {
+        let mut l = Matrix6::from_diagonal(&Vector6::repeat(1.0));
+        assert!(worst_dissipation(&Damping::new(l, Matrix6::zeros()), 3.0, 3.0, 5).0 >= 0.0);
+        l[(4, 2)] = -31.05; // the published model's heave-pitch term
+        let (p, nu) = worst_dissipation(&Damping::new(l, Matrix6::zeros()), 3.0, 3.0, 5);
+        assert!(p < 0.0 && nu[2] * nu[4] > 0.0, "{p} {nu:?}");
     }
 
     proptest! {

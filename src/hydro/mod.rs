@@ -6,5 +6,5 @@ mod damping;
 mod restoring;
 
 pub use added_mass::AddedMass;
-pub use damping::Damping;
+pub use damping::{Damping, worst_dissipation};
 pub use restoring::Restoring;
