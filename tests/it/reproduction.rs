@@ -1,0 +1,190 @@
+//! How far each figure moves with the integrator (BS3 against RK4), and which correction of
+//! the published model causes each difference between the two vehicles: the corrections are
+//! applied one at a time to the as-published vehicle. Run with `--nocapture` to print the
+//! tables that `docs/reproduction.md` quotes.
+
+use super::validation::{run, run_with};
+use acutus::config::{Overrides, Source, VehicleConfig};
+use acutus::integrator::Method;
+use acutus::scenario::CaseResult;
+use acutus::vehicle::Vehicle;
+use std::path::{Path, PathBuf};
+
+fn data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(rel)
+}
+
+fn metric(c: &CaseResult, key: &str) -> f64 {
+    c.metrics[key].as_f64().unwrap_or(f64::NAN)
+}
+
+fn first(c: &CaseResult, key: &str) -> f64 {
+    c.metrics[key]
+        .as_array()
+        .and_then(|a| a.first())
+        .and_then(|v| v.as_f64())
+        .unwrap_or(f64::NAN)
+}
+
+#[test]
+fn integrator_choice_moves_the_paper_figures_little() {
+    let rk4 = |rel: &str| {
+        run_with(rel, &Overrides::default(), |s| {
+            s.settings.method = Method::Rk4;
+        })
+    };
+    let tc = (run("scenarios/icinco2019/turning-circle.toml"), rk4("scenarios/icinco2019/turning-circle.toml"));
+    let zz = (run("scenarios/icinco2019/zigzag.toml"), rk4("scenarios/icinco2019/zigzag.toml"));
+    let sr = (
+        run("scenarios/icinco2019/saved-run-underwater.toml"),
+        rk4("scenarios/icinco2019/saved-run-underwater.toml"),
+    );
+    println!("| figure | BS3 (published solver) | RK4 | RK4 - BS3 |");
+    println!("|---|---|---|---|");
+    let row = |name: &str, a: f64, b: f64| {
+        println!("| {name} | {a:.4} | {b:.4} | {:.2e} |", b - a);
+        (b - a).abs()
+    };
+    let mut worst_diameter: f64 = 0.0;
+    for (a, b) in tc.0.iter().zip(&tc.1).skip(1) {
+        let d = row(
+            &format!("{} diameter, m", a.name.trim_start_matches("turning-circle-icinco2019-")),
+            metric(a, "steady_turning_diameter_m"),
+            metric(b, "steady_turning_diameter_m"),
+        );
+        worst_diameter = worst_diameter.max(d);
+    }
+    let (a, b) = (&zz.0[0], &zz.1[0]);
+    let rev = row("zigzag first reversal, s", first(a, "execute_times_s"), first(b, "execute_times_s"));
+    row("zigzag first overshoot, deg", first(a, "overshoots_deg"), first(b, "overshoots_deg"));
+    row("zigzag mean pitch, deg", metric(a, "mean_pitch_deg"), metric(b, "mean_pitch_deg"));
+    let (a, b) = (&sr.0[0], &sr.1[0]);
+    let depth = row("saved run max depth, m", metric(a, "max_depth_m"), metric(b, "max_depth_m"));
+    let cross = row(
+        "saved run surface crossing, s",
+        first(a, "surface_crossing_times_s"),
+        first(b, "surface_crossing_times_s"),
+    );
+    // Both methods are converged at h = 0.01 s on the constant-input manoeuvres: the figures
+    // move by less than 1e-6 of the paper's precision.
+    assert!(worst_diameter < 1e-8, "{worst_diameter}");
+    assert!(rev <= 1e-9, "{rev}");
+    // The saved run's flap steps (at 10, 20, 40 s, on the step grid) are seen by RK4's last
+    // stage (c = 1, at the step's end) one step early with weight 1/6, and never by BS3's
+    // (c = 0.5, 0.75): the crossing moves by about 26 ms, the maximum depth by 0.3 mm. This is
+    // input sampling, not accuracy; the bounds keep it at that size.
+    assert!(depth < 1e-3 && cross < 0.05, "{depth} {cross}");
+}
+
+/// The as-published vehicle with some of the corrected vehicle's sections swapped in.
+fn variant(apply: &[&str]) -> Vehicle {
+    let (mut v, src) = VehicleConfig::load(&data("vehicles/acutus-icinco2019/vehicle.toml")).unwrap();
+    let (c, _) = VehicleConfig::load(&data("vehicles/acutus/vehicle.toml")).unwrap();
+    let abs = |rel: &str| data("vehicles/acutus").join(rel).display().to_string();
+    for what in apply {
+        match *what {
+            "alpha_units" => {
+                for s in &mut v.control_surface {
+                    s.coefficients = abs("tables/cl_cd.csv");
+                    s.extrapolation = acutus::math::Extrapolation::Clamp;
+                }
+            }
+            "coriolis" => {
+                v.rigid_body.coriolis = true;
+                v.added_mass.coriolis = true;
+            }
+            "mass" => {
+                v.rigid_body.mass_kg = c.rigid_body.mass_kg;
+                v.rigid_body.inertia_kg_m2 = c.rigid_body.inertia_kg_m2;
+                v.restoring.weight_n = c.restoring.weight_n;
+                v.restoring.buoyancy_n = c.restoring.buoyancy_n;
+            }
+            "damping" => {
+                v.damping = c.damping.clone();
+                v.damping.cfd_table = Some(abs("cfd/damping.csv"));
+            }
+            "surfaces" => {
+                // Rudder at the tail, centres of pressure at the quarter chord turning with the
+                // plate, ω × r, limits: every control-surface key but the coefficient table.
+                let tables: Vec<(String, acutus::math::Extrapolation)> = v
+                    .control_surface
+                    .iter()
+                    .map(|s| (s.coefficients.clone(), s.extrapolation))
+                    .collect();
+                v.control_surface = c.control_surface.clone();
+                for (s, (t, e)) in v.control_surface.iter_mut().zip(tables) {
+                    s.coefficients = t;
+                    s.extrapolation = e;
+                }
+            }
+            "centre_of_buoyancy" => v.restoring.cb_m = c.restoring.cb_m,
+            "added_mass" => v.added_mass.matrix_kg = c.added_mass.matrix_kg,
+            "thruster" => {
+                v.thruster = c.thruster.clone();
+                v.thruster[0].table = abs("tables/t200_16v.csv");
+            }
+            other => panic!("unknown correction {other}"),
+        }
+    }
+    v.build(&Source::from_text(src.path(), src.text().to_string())).unwrap()
+}
+
+const CORRECTIONS: [&str; 8] = [
+    "alpha_units",
+    "coriolis",
+    "mass",
+    "damping",
+    "surfaces",
+    "centre_of_buoyancy",
+    "added_mass",
+    "thruster",
+];
+
+#[test]
+fn corrections_one_at_a_time() {
+    let runs = |vehicle: &Vehicle| {
+        let set = |s: &mut acutus::scenario::Scenario| s.vehicle = vehicle.clone();
+        let zz = run_with("scenarios/icinco2019/zigzag.toml", &Overrides::default(), set);
+        let tc = run_with("scenarios/icinco2019/turning-circle.toml", &Overrides::default(), |s| {
+            s.vehicle = vehicle.clone();
+            s.cases.retain(|c| c.name.ends_with("-35deg"));
+        });
+        (zz.into_iter().next().unwrap(), tc.into_iter().next().unwrap())
+    };
+    println!(
+        "| correction applied alone | first reversal, s | first overshoot, deg | mean pitch 20-100 s, deg | mean surge, m/s | 35 deg diameter, m | descent, m/s |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    let mut table = Vec::new();
+    let mut rows: Vec<(String, Vehicle)> = vec![("none (as published)".into(), variant(&[]))];
+    for c in CORRECTIONS {
+        rows.push((c.to_string(), variant(&[c])));
+    }
+    rows.push(("all of the above".into(), variant(&CORRECTIONS)));
+    for (name, v) in &rows {
+        let (z, t) = runs(v);
+        let r = (
+            first(&z, "execute_times_s"),
+            first(&z, "overshoots_deg"),
+            metric(&z, "mean_pitch_deg"),
+            metric(&z, "mean_surge_m_s"),
+            metric(&t, "steady_turning_diameter_m"),
+            metric(&t, "descent_rate_m_s"),
+        );
+        println!(
+            "| {name} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} |",
+            r.0, r.1, r.2, r.3, r.4, r.5
+        );
+        table.push((name.clone(), r));
+    }
+    let get = |n: &str| table.iter().find(|(k, _)| k == n).unwrap().1;
+    let base = get("none (as published)");
+    // The unit error makes the control forces ~60x too small: fixing it alone shrinks the
+    // 35° turn to a fraction of the paper's 87.3 m.
+    assert!(get("alpha_units").4 < 0.5 * base.4, "{:?}", get("alpha_units"));
+    // The -9° trim needs the heave-pitch cross term D53: with dissipative damping alone the
+    // mean pitch moves by more than 5°.
+    assert!((get("damping").2 - base.2).abs() > 5.0, "{:?}", get("damping"));
+    // The mass and inertia scaling alone changes the figures by little (a few percent).
+    assert!((get("mass").4 - base.4).abs() < 0.1 * base.4, "{:?}", get("mass"));
+}

@@ -1,0 +1,191 @@
+//! `val_*`: the published results of the Acutus paper and the authors' saved run, reproduced by
+//! the as-published vehicle (`data/vehicles/acutus-icinco2019`, BS3 at 0.01 s, inputs at stage
+//! times). Reference numbers: the paper (Puppala et al., ICINCO 2019, §4) and the published
+//! model's saved run (ridhipuppala/Acutus, commit 5132230), as listed in `data/README.md`.
+
+use acutus::config::Overrides;
+use acutus::scenario::{CaseResult, Scenario};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(rel)
+}
+
+pub(crate) fn run(rel: &str) -> Vec<CaseResult> {
+    run_with(rel, &Overrides::default(), |_| {})
+}
+
+pub(crate) fn run_with(
+    rel: &str,
+    overrides: &Overrides,
+    edit: impl FnOnce(&mut Scenario),
+) -> Vec<CaseResult> {
+    let mut sc = Scenario::load(&data(rel), overrides).expect("shipped scenario is valid");
+    edit(&mut sc);
+    sc.simulate_all()
+        .into_iter()
+        .map(|r| r.expect("shipped scenario runs"))
+        .collect()
+}
+
+fn f(m: &Value, key: &str) -> f64 {
+    m[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("metric {key} missing or not a number: {m}"))
+}
+
+fn list(m: &Value, key: &str) -> Vec<f64> {
+    m[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("metric {key} missing: {m}"))
+        .iter()
+        .map(|v| v.as_f64().expect("number"))
+        .collect()
+}
+
+#[test]
+fn val_icinco2019_turning_circle() {
+    let cases = run("scenarios/icinco2019/turning-circle.toml");
+    // Paper Fig. 8 and the reference notes: steady diameters from a circle fitted to the last
+    // full 360° of heading. Tolerances as specified: 0.05 m at 35° (the paper's one number),
+    // 0.1 m for the others (the reference gives them to 0.01 m).
+    let expected = [
+        (10.0, 137.73, 0.1),
+        (15.0, 112.18, 0.1),
+        (20.0, 99.79, 0.1),
+        (25.0, 92.99, 0.1),
+        (30.0, 89.19, 0.1),
+        (35.0, 87.30, 0.05),
+    ];
+    assert_eq!(cases.len(), 7);
+    // 5°: less than one turn in 300 s, so no diameter, and the summary says so.
+    let m5 = &cases[0].metrics;
+    assert!(m5["steady_turning_diameter_m"].is_null(), "{m5}");
+    assert!(
+        m5["note"]
+            .as_str()
+            .unwrap()
+            .contains("less than one full turn")
+    );
+    for ((deg, d, tol), case) in expected.iter().zip(&cases[1..]) {
+        let m = &case.metrics;
+        assert!(case.name.ends_with(&format!("-rudder-{deg}deg")), "{}", case.name);
+        let got = f(m, "steady_turning_diameter_m");
+        assert!((got - d).abs() <= *tol, "{deg}°: diameter {got} m, paper {d} m");
+        // The 2U/ψ̇ cross-check agrees with the fit on a converged helix (to 1 mm).
+        assert!((f(m, "steady_turning_diameter_2u_r_m") - got).abs() < 1e-3);
+        // "All descending at 0.27-0.28 m/s" (the reference: 0.272-0.278; 10° gives 0.2716).
+        let descent = f(m, "descent_rate_m_s");
+        assert!((0.27..=0.28).contains(&descent), "{deg}°: descent {descent} m/s");
+        // θ ≈ -9.1° to -9.3°.
+        let theta = f(m, "mean_pitch_deg");
+        assert!((-9.35..=-9.05).contains(&theta), "{deg}°: mean pitch {theta}°");
+    }
+}
+
+#[test]
+fn val_icinco2019_zigzag() {
+    let cases = run("scenarios/icinco2019/zigzag.toml");
+    let m = &cases[0].metrics;
+    // Rudder reversals ± 0.02 s (two steps of the fixed 0.01 s grid).
+    let reversals = list(m, "execute_times_s");
+    let expected = [12.09, 36.60, 61.18, 85.75];
+    assert_eq!(reversals.len(), 4, "{reversals:?}");
+    for (got, want) in reversals.iter().zip(expected) {
+        assert!((got - want).abs() <= 0.02, "reversal {got} s, reference {want} s");
+    }
+    // Heading overshoots ± 0.05°.
+    let overshoots = list(m, "overshoots_deg");
+    for (got, want) in overshoots.iter().zip([6.23, 6.41, 6.40]) {
+        assert!((got - want).abs() <= 0.05, "overshoot {got}°, reference {want}°");
+    }
+    // Mean pitch over 20-100 s: -9.10° ± 0.05° (paper: -9°); surge 2.10 ± 0.01 m/s.
+    assert!((f(m, "mean_pitch_deg") + 9.10).abs() <= 0.05, "{m}");
+    assert!((f(m, "mean_surge_m_s") - 2.10).abs() <= 0.01, "{m}");
+}
+
+#[test]
+fn val_icinco2019_saved_run_underwater() {
+    let cases = run("scenarios/icinco2019/saved-run-underwater.toml");
+    let m = &cases[0].metrics;
+    // Surface crossing 45.2804 s ± 0.001 s; maximum depth 11.786 m ± 0.001 m at 23.99 s;
+    // θ minimum -35.87° and maximum +40.42° ± 0.02°.
+    let crossing = list(m, "surface_crossing_times_s");
+    assert_eq!(crossing.len(), 1, "{crossing:?}");
+    assert!((crossing[0] - 45.2804).abs() <= 1e-3, "{crossing:?}");
+    assert!((f(m, "max_depth_m") - 11.786).abs() <= 1e-3, "{m}");
+    assert!((f(m, "max_depth_time_s") - 23.99).abs() < 1e-9, "{m}");
+    assert!((f(m, "min_pitch_deg") + 35.87).abs() <= 0.02, "{m}");
+    assert!((f(m, "max_pitch_deg") - 40.42).abs() <= 0.02, "{m}");
+}
+
+/// The whole underwater trajectory against the saved run, sampled every 0.5 s
+/// (`tests/data/icinco2019-saved-run-underwater.csv`, with its citation).
+#[test]
+fn val_icinco2019_saved_run_trajectory() {
+    use acutus::scenario::{Driver, Observer, Sample, simulate};
+    let sc = Scenario::load(
+        &data("scenarios/icinco2019/saved-run-underwater.toml"),
+        &Overrides::default(),
+    )
+    .unwrap();
+    let reference = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/icinco2019-saved-run-underwater.csv"),
+    )
+    .unwrap();
+    let rows: Vec<Vec<f64>> = reference
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 91);
+
+    struct Compare<'a> {
+        rows: &'a [Vec<f64>],
+        next: usize,
+        worst: [f64; 6],
+    }
+    impl Observer for Compare<'_> {
+        fn observe(&mut self, s: &Sample<'_>) -> Result<(), acutus::output::OutputError> {
+            let Some(r) = self.rows.get(self.next) else {
+                return Ok(());
+            };
+            if (s.t_s - r[0]).abs() < 1e-9 {
+                let st = acutus::vehicle::State::from_vector(s.x);
+                let got = [
+                    st.p_n_m.x,
+                    st.p_n_m.z,
+                    st.euler().pitch,
+                    st.v_b_m_s.x,
+                    st.v_b_m_s.z,
+                    st.omega_b_rad_s.y,
+                ];
+                for k in 0..6 {
+                    self.worst[k] = self.worst[k].max((got[k] - r[k + 1]).abs());
+                }
+                self.next += 1;
+            }
+            Ok(())
+        }
+    }
+    let acutus::scenario::Plan::Schedule(driver) = &sc.cases[0].plan else {
+        panic!("schedule scenario")
+    };
+    let mut driver = driver.clone();
+    let _ = driver.extra_columns();
+    let mut cmp = Compare {
+        rows: &rows,
+        next: 0,
+        worst: [0.0; 6],
+    };
+    simulate(&sc.vehicle, &sc.settings, &sc.initial.to_vector(), &mut driver, &mut cmp).unwrap();
+    assert_eq!(cmp.next, rows.len(), "every reference sample compared");
+    // The re-implementation follows the published model to solver rounding: about 2e-10 m in
+    // position on this machine (the attitude is integrated as a quaternion, the published
+    // model integrates Euler angles: a difference of order h^4 per step). 1e-6 in each unit
+    // leaves room for other platforms' floating point.
+    for (k, name) in ["x_m", "z_m", "theta_rad", "u_m_s", "w_m_s", "q_rad_s"].iter().enumerate() {
+        assert!(cmp.worst[k] < 1e-6, "{name}: worst difference {:e}", cmp.worst[k]);
+    }
+}
