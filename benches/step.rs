@@ -1,1 +1,77 @@
-fn main() {}
+//! Cost of the hot loop on the shared fixtures: one derivative, one step of RK4 and BS3, and
+//! runs of 10⁵ RK4 steps.
+//!
+//! `cargo bench --bench step -- --warm-up-time 1 --measurement-time 3`
+
+use acutus::fixtures;
+use acutus::integrator::Method;
+use acutus::vehicle::Inputs;
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector6;
+use std::hint::black_box;
+
+fn derivative(c: &mut Criterion) {
+    // Moving and tilted, so that every hull term does work (see the fixture).
+    let vehicle = fixtures::buoyant_cylinder();
+    let x = fixtures::cylinder_in_motion();
+    let u = Inputs::default();
+    c.bench_function("derivative/buoyant_cylinder", |b| {
+        b.iter(|| vehicle.derivative(black_box(&x), black_box(&u)))
+    });
+}
+
+fn single_steps(c: &mut Criterion) {
+    let vehicle = fixtures::buoyant_cylinder();
+    let x = fixtures::cylinder_in_motion();
+    for (name, m) in [("step/rk4", Method::Rk4), ("step/bs3", Method::Bs3)] {
+        let tab = m.tableau();
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                vehicle.step(
+                    &tab,
+                    black_box(1.0),
+                    black_box(0.01),
+                    black_box(&x),
+                    |_, _| Inputs::default(),
+                )
+            })
+        });
+    }
+}
+
+fn many_steps(c: &mut Criterion) {
+    let vehicle = fixtures::buoyant_cylinder();
+    let x0 = fixtures::cylinder_in_motion();
+    let tab = Method::Rk4.tableau();
+    let mut g = c.benchmark_group("run");
+    // Each iteration is 10⁵ steps (~50-100 ms): ten samples are enough for a median.
+    g.sample_size(10);
+    // A constant wrench on every axis: the cylinder settles into a steady spiral with every
+    // velocity component nonzero, the cost of a typical manoeuvre.
+    let forced = Inputs {
+        wrench_b: Vector6::new(2.0, 0.5, -0.3, 0.01, 0.05, 0.1),
+        ..Inputs::default()
+    };
+    // Unforced, the rates decay exponentially over the 1000 s and end in the subnormal range
+    // (below 2.2e-308), where floating-point arithmetic is several times slower: this variant
+    // shows that penalty for long quiescent runs.
+    for (name, u) in [
+        ("rk4_1e5_steps_forced", forced),
+        ("rk4_1e5_steps_free_decay", Inputs::default()),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let h = 0.01;
+                let mut x = black_box(x0);
+                for k in 0..100_000 {
+                    x = vehicle.step(&tab, k as f64 * h, h, &x, |_, _| black_box(u));
+                }
+                x
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, derivative, single_steps, many_steps);
+criterion_main!(benches);

@@ -405,7 +405,8 @@ mod tests {
         let e = CfdTable::load(Path::new("/nonexistent/cfd.csv"))
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("/nonexistent/cfd.csv: cannot read:"), "{e}");
+        // The OS error is the source, printed once by main, not repeated in the message.
+        assert_eq!(e, "/nonexistent/cfd.csv: cannot read");
     }
 
     #[test]

@@ -33,8 +33,14 @@ fn integrator_choice_moves_the_paper_figures_little() {
             s.settings.method = Method::Rk4;
         })
     };
-    let tc = (run("scenarios/icinco2019/turning-circle.toml"), rk4("scenarios/icinco2019/turning-circle.toml"));
-    let zz = (run("scenarios/icinco2019/zigzag.toml"), rk4("scenarios/icinco2019/zigzag.toml"));
+    let tc = (
+        run("scenarios/icinco2019/turning-circle.toml"),
+        rk4("scenarios/icinco2019/turning-circle.toml"),
+    );
+    let zz = (
+        run("scenarios/icinco2019/zigzag.toml"),
+        rk4("scenarios/icinco2019/zigzag.toml"),
+    );
     let sr = (
         run("scenarios/icinco2019/saved-run-underwater.toml"),
         rk4("scenarios/icinco2019/saved-run-underwater.toml"),
@@ -48,18 +54,37 @@ fn integrator_choice_moves_the_paper_figures_little() {
     let mut worst_diameter: f64 = 0.0;
     for (a, b) in tc.0.iter().zip(&tc.1).skip(1) {
         let d = row(
-            &format!("{} diameter, m", a.name.trim_start_matches("turning-circle-icinco2019-")),
+            &format!(
+                "{} diameter, m",
+                a.name.trim_start_matches("turning-circle-icinco2019-")
+            ),
             metric(a, "steady_turning_diameter_m"),
             metric(b, "steady_turning_diameter_m"),
         );
         worst_diameter = worst_diameter.max(d);
     }
     let (a, b) = (&zz.0[0], &zz.1[0]);
-    let rev = row("zigzag first reversal, s", first(a, "execute_times_s"), first(b, "execute_times_s"));
-    row("zigzag first overshoot, deg", first(a, "overshoots_deg"), first(b, "overshoots_deg"));
-    row("zigzag mean pitch, deg", metric(a, "mean_pitch_deg"), metric(b, "mean_pitch_deg"));
+    let rev = row(
+        "zigzag first reversal, s",
+        first(a, "execute_times_s"),
+        first(b, "execute_times_s"),
+    );
+    row(
+        "zigzag first overshoot, deg",
+        first(a, "overshoots_deg"),
+        first(b, "overshoots_deg"),
+    );
+    row(
+        "zigzag mean pitch, deg",
+        metric(a, "mean_pitch_deg"),
+        metric(b, "mean_pitch_deg"),
+    );
     let (a, b) = (&sr.0[0], &sr.1[0]);
-    let depth = row("saved run max depth, m", metric(a, "max_depth_m"), metric(b, "max_depth_m"));
+    let depth = row(
+        "saved run max depth, m",
+        metric(a, "max_depth_m"),
+        metric(b, "max_depth_m"),
+    );
     let cross = row(
         "saved run surface crossing, s",
         first(a, "surface_crossing_times_s"),
@@ -78,7 +103,8 @@ fn integrator_choice_moves_the_paper_figures_little() {
 
 /// The as-published vehicle with some of the corrected vehicle's sections swapped in.
 fn variant(apply: &[&str]) -> Vehicle {
-    let (mut v, src) = VehicleConfig::load(&data("vehicles/acutus-icinco2019/vehicle.toml")).unwrap();
+    let (mut v, src) =
+        VehicleConfig::load(&data("vehicles/acutus-icinco2019/vehicle.toml")).unwrap();
     let (c, _) = VehicleConfig::load(&data("vehicles/acutus/vehicle.toml")).unwrap();
     let abs = |rel: &str| data("vehicles/acutus").join(rel).display().to_string();
     for what in apply {
@@ -126,7 +152,8 @@ fn variant(apply: &[&str]) -> Vehicle {
             other => panic!("unknown correction {other}"),
         }
     }
-    v.build(&Source::from_text(src.path(), src.text().to_string())).unwrap()
+    v.build(&Source::from_text(src.path(), src.text().to_string()))
+        .unwrap()
 }
 
 const CORRECTIONS: [&str; 8] = [
@@ -144,12 +171,23 @@ const CORRECTIONS: [&str; 8] = [
 fn corrections_one_at_a_time() {
     let runs = |vehicle: &Vehicle| {
         let set = |s: &mut acutus::scenario::Scenario| s.vehicle = vehicle.clone();
-        let zz = run_with("scenarios/icinco2019/zigzag.toml", &Overrides::default(), set);
-        let tc = run_with("scenarios/icinco2019/turning-circle.toml", &Overrides::default(), |s| {
-            s.vehicle = vehicle.clone();
-            s.cases.retain(|c| c.name.ends_with("-35deg"));
-        });
-        (zz.into_iter().next().unwrap(), tc.into_iter().next().unwrap())
+        let zz = run_with(
+            "scenarios/icinco2019/zigzag.toml",
+            &Overrides::default(),
+            set,
+        );
+        let tc = run_with(
+            "scenarios/icinco2019/turning-circle.toml",
+            &Overrides::default(),
+            |s| {
+                s.vehicle = vehicle.clone();
+                s.cases.retain(|c| c.name.ends_with("-35deg"));
+            },
+        );
+        (
+            zz.into_iter().next().unwrap(),
+            tc.into_iter().next().unwrap(),
+        )
     };
     println!(
         "| correction applied alone | first reversal, s | first overshoot, deg | mean pitch 20-100 s, deg | mean surge, m/s | 35 deg diameter, m | descent, m/s |"
@@ -181,10 +219,22 @@ fn corrections_one_at_a_time() {
     let base = get("none (as published)");
     // The unit error makes the control forces ~60x too small: fixing it alone shrinks the
     // 35° turn to a fraction of the paper's 87.3 m.
-    assert!(get("alpha_units").4 < 0.5 * base.4, "{:?}", get("alpha_units"));
+    assert!(
+        get("alpha_units").4 < 0.5 * base.4,
+        "{:?}",
+        get("alpha_units")
+    );
     // The -9° trim needs the heave-pitch cross term D53: with dissipative damping alone the
     // mean pitch moves by more than 5°.
-    assert!((get("damping").2 - base.2).abs() > 5.0, "{:?}", get("damping"));
+    assert!(
+        (get("damping").2 - base.2).abs() > 5.0,
+        "{:?}",
+        get("damping")
+    );
     // The mass and inertia scaling alone changes the figures by little (a few percent).
-    assert!((get("mass").4 - base.4).abs() < 0.1 * base.4, "{:?}", get("mass"));
+    assert!(
+        (get("mass").4 - base.4).abs() < 0.1 * base.4,
+        "{:?}",
+        get("mass")
+    );
 }

@@ -70,17 +70,30 @@ fn val_icinco2019_turning_circle() {
     );
     for ((deg, d, tol), case) in expected.iter().zip(&cases[1..]) {
         let m = &case.metrics;
-        assert!(case.name.ends_with(&format!("-rudder-{deg}deg")), "{}", case.name);
+        assert!(
+            case.name.ends_with(&format!("-rudder-{deg}deg")),
+            "{}",
+            case.name
+        );
         let got = f(m, "steady_turning_diameter_m");
-        assert!((got - d).abs() <= *tol, "{deg}°: diameter {got} m, paper {d} m");
+        assert!(
+            (got - d).abs() <= *tol,
+            "{deg}°: diameter {got} m, paper {d} m"
+        );
         // The 2U/ψ̇ cross-check agrees with the fit on a converged helix (to 1 mm).
         assert!((f(m, "steady_turning_diameter_2u_r_m") - got).abs() < 1e-3);
         // "All descending at 0.27-0.28 m/s" (the reference: 0.272-0.278; 10° gives 0.2716).
         let descent = f(m, "descent_rate_m_s");
-        assert!((0.27..=0.28).contains(&descent), "{deg}°: descent {descent} m/s");
+        assert!(
+            (0.27..=0.28).contains(&descent),
+            "{deg}°: descent {descent} m/s"
+        );
         // θ ≈ -9.1° to -9.3°.
         let theta = f(m, "mean_pitch_deg");
-        assert!((-9.35..=-9.05).contains(&theta), "{deg}°: mean pitch {theta}°");
+        assert!(
+            (-9.35..=-9.05).contains(&theta),
+            "{deg}°: mean pitch {theta}°"
+        );
     }
 }
 
@@ -93,12 +106,18 @@ fn val_icinco2019_zigzag() {
     let expected = [12.09, 36.60, 61.18, 85.75];
     assert_eq!(reversals.len(), 4, "{reversals:?}");
     for (got, want) in reversals.iter().zip(expected) {
-        assert!((got - want).abs() <= 0.02, "reversal {got} s, reference {want} s");
+        assert!(
+            (got - want).abs() <= 0.02,
+            "reversal {got} s, reference {want} s"
+        );
     }
     // Heading overshoots ± 0.05°.
     let overshoots = list(m, "overshoots_deg");
     for (got, want) in overshoots.iter().zip([6.23, 6.41, 6.40]) {
-        assert!((got - want).abs() <= 0.05, "overshoot {got}°, reference {want}°");
+        assert!(
+            (got - want).abs() <= 0.05,
+            "overshoot {got}°, reference {want}°"
+        );
     }
     // Mean pitch over 20-100 s: -9.10° ± 0.05° (paper: -9°); surge 2.10 ± 0.01 m/s.
     assert!((f(m, "mean_pitch_deg") + 9.10).abs() <= 0.05, "{m}");
@@ -131,7 +150,8 @@ fn val_icinco2019_saved_run_trajectory() {
     )
     .unwrap();
     let reference = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/icinco2019-saved-run-underwater.csv"),
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/icinco2019-saved-run-underwater.csv"),
     )
     .unwrap();
     let rows: Vec<Vec<f64>> = reference
@@ -179,13 +199,27 @@ fn val_icinco2019_saved_run_trajectory() {
         next: 0,
         worst: [0.0; 6],
     };
-    simulate(&sc.vehicle, &sc.settings, &sc.initial.to_vector(), &mut driver, &mut cmp).unwrap();
+    simulate(
+        &sc.vehicle,
+        &sc.settings,
+        &sc.initial.to_vector(),
+        &mut driver,
+        &mut cmp,
+    )
+    .unwrap();
     assert_eq!(cmp.next, rows.len(), "every reference sample compared");
     // The re-implementation follows the published model to solver rounding: about 2e-10 m in
     // position on this machine (the attitude is integrated as a quaternion, the published
     // model integrates Euler angles: a difference of order h^4 per step). 1e-6 in each unit
     // leaves room for other platforms' floating point.
-    for (k, name) in ["x_m", "z_m", "theta_rad", "u_m_s", "w_m_s", "q_rad_s"].iter().enumerate() {
-        assert!(cmp.worst[k] < 1e-6, "{name}: worst difference {:e}", cmp.worst[k]);
+    for (k, name) in ["x_m", "z_m", "theta_rad", "u_m_s", "w_m_s", "q_rad_s"]
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            cmp.worst[k] < 1e-6,
+            "{name}: worst difference {:e}",
+            cmp.worst[k]
+        );
     }
 }

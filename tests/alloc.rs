@@ -1,0 +1,151 @@
+//! The step loop allocates nothing: a counting global allocator around the system one.
+//!
+//! A separate test binary, because a `#[global_allocator]` applies to the whole binary. Counts
+//! are kept per thread, so the test harness running other tests (or its own bookkeeping) on
+//! other threads does not disturb a measurement.
+
+use acutus::config::{InputTiming, WrenchFrame};
+use acutus::fixtures;
+use acutus::integrator::Method;
+use acutus::output::OutputError;
+use acutus::scenario::{Observer, PiecewiseLinear, RunSettings, Sample, Schedule, simulate};
+use acutus::vehicle::{Inputs, StateVector};
+use nalgebra::Vector6;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+
+struct Counting;
+
+thread_local! {
+    // const-initialised and without a destructor: accessing it never allocates itself.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn bump() {
+    // `try_with` so that allocations during thread teardown do not panic.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        bump();
+        // SAFETY: forwarded unchanged to the system allocator, same contract.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        bump();
+        // SAFETY: as above.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        bump();
+        // SAFETY: as above; `ptr` came from this allocator, i.e. from `System`.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: as above.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made on this thread while running `f`.
+fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCATIONS.with(Cell::get);
+    let r = f();
+    let after = ALLOCATIONS.with(Cell::get);
+    (after - before, r)
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    // Guard against a counter that counts nothing (and so proves nothing below).
+    let (n, v) = allocations_in(|| black_box(vec![1u8; 100]));
+    assert!(n >= 1);
+    drop(v);
+}
+
+#[test]
+fn vehicle_step_allocates_nothing() {
+    let vehicle = fixtures::buoyant_cylinder();
+    let x0 = fixtures::cylinder_in_motion();
+    let h = 0.01;
+    for m in Method::ALL {
+        let tab = m.tableau();
+        // Warm-up: anything lazily initialised (none expected) happens here, not below.
+        let mut x = vehicle.step(&tab, 0.0, h, &x0, |_, _| Inputs::default());
+        let (n, x_end) = allocations_in(|| {
+            for k in 0..10_000 {
+                let wrench_b = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.1 * (k % 7) as f64);
+                x = vehicle.step(&tab, k as f64 * h, h, black_box(&x), |_, _| Inputs {
+                    wrench_b,
+                    ..Inputs::default()
+                });
+            }
+            x
+        });
+        assert_eq!(n, 0, "{m}: {n} allocations in 10 000 steps");
+        // The loop did real work (not optimised away, state still finite and moving).
+        assert!(x_end.iter().all(|v| v.is_finite()));
+        assert_ne!(x_end, x0);
+    }
+    let (n, _) = allocations_in(|| black_box(vehicle.derivative(&x0, &Inputs::default())));
+    assert_eq!(n, 0);
+}
+
+struct Discard(u64);
+
+impl Observer for Discard {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<(), OutputError> {
+        self.0 += 1;
+        black_box(s.x);
+        Ok(())
+    }
+}
+
+fn run(steps: u64, timing: InputTiming) -> usize {
+    let vehicle = fixtures::buoyant_cylinder();
+    // Several breakpoints, so that evaluation searches the table.
+    let ts = vec![0.0, 1.0, 2.0, 5.0, 50.0];
+    let ws = ts
+        .iter()
+        .map(|t| Vector6::new(0.5 * t, 0.0, 0.2, 0.0, 0.0, 0.01 * t))
+        .collect();
+    let mut driver = Schedule::new(WrenchFrame::Body, Some(PiecewiseLinear::new(ts, ws)));
+    let settings = RunSettings {
+        method: Method::Rk4,
+        dt_s: 0.01,
+        duration_s: steps as f64 * 0.01,
+        input_timing: timing,
+        decimation: 1,
+    };
+    let x0: StateVector = fixtures::cylinder_in_motion();
+    let mut obs = Discard(0);
+    let (n, out) =
+        allocations_in(|| simulate(&vehicle, &settings, &x0, &mut driver, &mut obs).unwrap());
+    assert_eq!(out.steps, steps);
+    assert_eq!(obs.0, steps + 1);
+    n
+}
+
+#[test]
+fn simulate_allocates_only_at_setup() {
+    for timing in [InputTiming::Held, InputTiming::Stage] {
+        let short = run(1_000, timing);
+        let long = run(10_000, timing);
+        // Setup only (the extra-column names and their value buffer): the same count
+        // whatever the length of the run. The bound of 32 allows a few per column name and
+        // is far below the 1 000 that one allocation per step would give.
+        assert_eq!(
+            short, long,
+            "{timing:?}: allocations grow with the run length"
+        );
+        assert!(short <= 32, "{timing:?}: {short} allocations at setup");
+    }
+}

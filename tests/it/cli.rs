@@ -1,0 +1,404 @@
+//! The built `acutus` binary on the shipped scenario and on broken inputs: exit codes (0 ok,
+//! 1 simulation failed, 2 bad input or I/O), messages, and what is (not) left on disk.
+
+use acutus::config::Overrides;
+use acutus::output::STATE_COLUMNS;
+use acutus::scenario::{Scenario, SimError};
+use std::ffi::OsStr;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn acutus<I, S>(args: I) -> Output
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    Command::new(env!("CARGO_BIN_EXE_acutus"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("the acutus binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exited normally, not by a signal")
+}
+
+/// Names of the files in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn assert_no_partial_files(dir: &Path) {
+    let l = listing(dir);
+    assert!(
+        l.iter().all(|n| !n.contains(".partial")),
+        "temporary files left behind: {l:?}"
+    );
+}
+
+fn cylinder_path() -> PathBuf {
+    root().join("data/vehicles/cylinder/vehicle.toml")
+}
+
+/// A small scenario on `vehicle` (a path written into the file, so relative to `dir`).
+fn write_scenario(dir: &Path, file: &str, vehicle: &str, extra: &str) -> PathBuf {
+    let p = dir.join(file);
+    let text = format!(
+        "kind = \"schedule\"\nvehicle = '{vehicle}'\nduration_s = 1.0\ndt_s = 0.01\n{extra}\n\
+         [initial]\nposition_m = [0.0, 0.0, 10.0]\n\n[schedule]\n"
+    );
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// A vehicle whose heave damping is hugely negative: any heave motion grows by a factor
+/// ~R(1e4 s⁻¹ · 0.01 s) ≈ 4e6 per RK4 step, so the state overflows within a second.
+const UNSTABLE_VEHICLE: &str = "\
+name = \"unstable\"
+[rigid_body]
+mass_kg = 10.0
+inertia_kg_m2 = [0.1, 1.0, 1.0]
+[restoring]
+buoyancy_n = 100.1
+[damping]
+linear_si = [0.0, 0.0, -1.0e5, 0.0, 0.0, 0.0]
+";
+
+#[test]
+fn run_shipped_scenario_writes_csv_and_summary() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/buoyant-ascent.toml"),
+        OsStr::new("-o"),
+        tmp.path().as_os_str(),
+    ]);
+    assert_eq!(code(&out), 0, "stderr: {}", stderr(&out));
+    assert!(stdout(&out).contains("buoyant-ascent"), "{}", stdout(&out));
+
+    let csv_path = tmp.path().join("buoyant-ascent.csv");
+    let mut rdr = csv::Reader::from_path(&csv_path).unwrap();
+    let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
+    assert!(header.len() >= 14);
+    assert_eq!(header[..14], STATE_COLUMNS.map(String::from));
+    assert_eq!(
+        header[..14].join(","),
+        "t_s,x_m,y_m,z_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s,zeta"
+    );
+    let rows: Vec<Vec<f64>> = rdr
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // 60 s at 0.01 s is 6000 steps; every 10th is recorded, plus t = 0.
+    assert_eq!(rows.len(), 601);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows[0][3], 20.0); // released at 20 m
+    let last = rows.last().unwrap();
+    assert_eq!(last[0], 60.0);
+    // It rose at the terminal speed of 0.1312 m/s (quoted to 4 digits in the scenario file;
+    // the analytic test checks the exact value).
+    assert!((last[9] + 0.1312).abs() < 1e-4, "w = {}", last[9]);
+    assert!(last[3] < 20.0 - 55.0 * 0.1312);
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["scenario"], "buoyant-ascent");
+    assert_eq!(summary["kind"], "schedule");
+    assert!(
+        summary["vehicle"]
+            .as_str()
+            .unwrap()
+            .ends_with("cylinder/vehicle.toml")
+    );
+    let case = &summary["cases"][0];
+    assert_eq!(case["csv"], "buoyant-ascent.csv");
+    let metrics = &case["metrics"];
+    assert!(metrics.is_object(), "{summary}");
+    assert_eq!(metrics["steps"], 6000);
+    // Released at 20 m and rising all the way: deepest at the start.
+    assert_eq!(metrics["max_depth_m"], 20.0);
+    assert_eq!(metrics["max_depth_time_s"], 0.0);
+    // The same final depth as the CSV's last row. serde_json's default float parser is
+    // best-effort (it can be 1 ulp off without its `float_roundtrip` feature), hence 1e-15.
+    let z_json = metrics["final_state"]["z_m"].as_f64().unwrap();
+    assert!(
+        (z_json - last[3]).abs() <= 1e-15 * last[3].abs(),
+        "{z_json} vs {}",
+        last[3]
+    );
+
+    assert_no_partial_files(tmp.path());
+    assert_eq!(
+        listing(tmp.path()),
+        ["buoyant-ascent.csv", "summary.json"].map(String::from)
+    );
+}
+
+#[test]
+fn invalid_mass_is_exit_2_with_file_key_constraint_and_value() {
+    let tmp = tempfile::tempdir().unwrap();
+    let vehicle = "\
+name = \"broken\"
+[rigid_body]
+mass_kg = -3
+inertia_kg_m2 = [1.0, 1.0, 1.0]
+[restoring]
+buoyancy_n = 10.0
+";
+    std::fs::write(tmp.path().join("broken-vehicle.toml"), vehicle).unwrap();
+    let sc = write_scenario(tmp.path(), "s.toml", "broken-vehicle.toml", "");
+    let out_dir = tmp.path().join("out");
+    let out = acutus([
+        OsStr::new("run"),
+        sc.as_os_str(),
+        OsStr::new("-o"),
+        out_dir.as_os_str(),
+    ]);
+    assert_eq!(code(&out), 2);
+    let err = stderr(&out);
+    for needle in ["broken-vehicle.toml", "rigid_body.mass_kg", "> 0", "-3"] {
+        assert!(err.contains(needle), "missing {needle:?} in: {err}");
+    }
+    // With the line of the key (line 3 of the file).
+    assert!(err.contains("broken-vehicle.toml:3:"), "{err}");
+    // Nothing was run, so nothing was written.
+    assert!(!out_dir.exists() || listing(&out_dir).is_empty());
+
+    // `check` says the same about the vehicle file itself.
+    let out = acutus([
+        OsStr::new("check"),
+        tmp.path().join("broken-vehicle.toml").as_os_str(),
+    ]);
+    assert_eq!(code(&out), 2);
+    assert!(stderr(&out).contains("rigid_body.mass_kg must be > 0, got -3"));
+}
+
+#[test]
+fn unknown_keys_are_exit_2_and_named() {
+    let tmp = tempfile::tempdir().unwrap();
+    let vehicle = "\
+[rigid_body]
+mass_kg = 3.0
+inertia_kg_m2 = [1.0, 1.0, 1.0]
+paint_colour = \"red\"
+[restoring]
+buoyancy_n = 10.0
+";
+    let vpath = tmp.path().join("v.toml");
+    std::fs::write(&vpath, vehicle).unwrap();
+    let out = acutus([OsStr::new("check"), vpath.as_os_str()]);
+    assert_eq!(code(&out), 2);
+    let err = stderr(&out);
+    assert!(
+        err.contains("paint_colour") && err.contains("v.toml"),
+        "{err}"
+    );
+
+    // In a scenario file too.
+    let cyl = cylinder_path();
+    let sc = write_scenario(
+        tmp.path(),
+        "s.toml",
+        cyl.to_str().unwrap(),
+        "max_speed_knots = 4.0",
+    );
+    let out = acutus([
+        OsStr::new("run"),
+        sc.as_os_str(),
+        OsStr::new("-o"),
+        tmp.path().join("out").as_os_str(),
+    ]);
+    assert_eq!(code(&out), 2);
+    let err = stderr(&out);
+    assert!(
+        err.contains("max_speed_knots") && err.contains("s.toml"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_prints_derived_quantities() {
+    let out = acutus(["check", "data/vehicles/cylinder/vehicle.toml"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("W - B"), "{text}");
+    // W = 98.1 N, B = 100.1 N.
+    assert!(text.contains("W - B = -2.0000 N"), "{text}");
+}
+
+#[test]
+fn every_shipped_toml_file_checks() {
+    let mut files = Vec::new();
+    for sub in ["data/scenarios", "data/vehicles"] {
+        let mut stack = vec![root().join(sub)];
+        while let Some(d) = stack.pop() {
+            for e in std::fs::read_dir(&d).unwrap() {
+                let p = e.unwrap().path();
+                if p.is_dir() {
+                    stack.push(p);
+                } else if p.extension() == Some(OsStr::new("toml")) {
+                    files.push(p);
+                }
+            }
+        }
+    }
+    assert!(files.len() >= 2, "{files:?}");
+    for f in files {
+        let out = acutus([OsStr::new("check"), f.as_os_str()]);
+        assert_eq!(code(&out), 0, "{}: {}", f.display(), stderr(&out));
+    }
+}
+
+#[test]
+fn missing_scenario_and_bad_arguments_are_exit_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let missing = tmp.path().join("no-such-scenario.toml");
+    let out = acutus([
+        OsStr::new("run"),
+        missing.as_os_str(),
+        OsStr::new("-o"),
+        tmp.path().as_os_str(),
+    ]);
+    assert_eq!(code(&out), 2);
+    assert!(
+        stderr(&out).contains("no-such-scenario.toml"),
+        "{}",
+        stderr(&out)
+    );
+
+    let out = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/buoyant-ascent.toml"),
+        OsStr::new("--dt"),
+        OsStr::new("0"),
+        OsStr::new("-o"),
+        tmp.path().as_os_str(),
+    ]);
+    assert_eq!(code(&out), 2);
+    let err = stderr(&out);
+    assert!(err.contains("--dt") && err.contains("> 0"), "{err}");
+    assert!(listing(tmp.path()).is_empty(), "{:?}", listing(tmp.path()));
+
+    // clap's own usage errors are exit 2 as well.
+    let out = acutus(["run"]);
+    assert_eq!(code(&out), 2);
+    let out = acutus(["--version"]);
+    assert_eq!(code(&out), 0);
+}
+
+/// Runs the scenario's first case in-process, without files, and returns the divergence times
+/// (last finite state, end of the failed step).
+fn divergence_times(scenario: &Path, vehicle: Option<&Path>) -> (f64, f64) {
+    let overrides = Overrides {
+        vehicle: vehicle.map(Path::to_path_buf),
+        dt_s: None,
+    };
+    let sc = Scenario::load(scenario, &overrides).unwrap();
+    match sc.run_case(&sc.cases[0], None) {
+        Err(acutus::Error::Sim(SimError::Diverged { t_s, last_t_s, .. })) => (last_t_s, t_s),
+        other => panic!("expected divergence, got {other:?}"),
+    }
+}
+
+/// The first column of the last row of a CSV file.
+fn last_time(csv_path: &Path) -> f64 {
+    let text = std::fs::read_to_string(csv_path).unwrap();
+    let last = text.lines().last().unwrap();
+    last.split(',').next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn diverging_run_is_exit_1_and_keeps_only_the_diverged_series() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("unstable.toml"), UNSTABLE_VEHICLE).unwrap();
+    let sc = write_scenario(tmp.path(), "dive.toml", "unstable.toml", "");
+    let (last_t, t_fail) = divergence_times(&sc, None);
+    assert!(t_fail > 0.0 && t_fail < 1.0, "diverged at {t_fail}");
+
+    let out_dir = tmp.path().join("out");
+    let out = acutus([
+        OsStr::new("run"),
+        sc.as_os_str(),
+        OsStr::new("-o"),
+        out_dir.as_os_str(),
+    ]);
+    assert_eq!(code(&out), 1, "stderr: {}", stderr(&out));
+    let err = stderr(&out);
+    assert!(err.contains("diverged"), "{err}");
+    assert!(
+        err.contains(&format!("t = {last_t} s to t = {t_fail} s")),
+        "expected the times {last_t} and {t_fail} s in: {err}"
+    );
+    assert_eq!(listing(&out_dir), ["dive.diverged.csv"].map(String::from));
+    // Every finite sample was kept, up to the last one before the failed step.
+    assert_eq!(last_time(&out_dir.join("dive.diverged.csv")), last_t);
+}
+
+#[test]
+fn failing_rerun_leaves_the_previous_result_intact() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("unstable.toml"), UNSTABLE_VEHICLE).unwrap();
+    let cyl = cylinder_path();
+    let sc = write_scenario(tmp.path(), "reuse.toml", cyl.to_str().unwrap(), "");
+    let out_dir = tmp.path().join("out");
+    let run = |extra: &[&OsStr]| {
+        let mut args = vec![
+            OsStr::new("run"),
+            sc.as_os_str(),
+            OsStr::new("-o"),
+            out_dir.as_os_str(),
+            OsStr::new("-q"),
+        ];
+        args.extend_from_slice(extra);
+        acutus(args)
+    };
+    let out = run(&[]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(stdout(&out).is_empty()); // -q
+    let csv_before = std::fs::read(out_dir.join("reuse.csv")).unwrap();
+    let summary_before = std::fs::read(out_dir.join("summary.json")).unwrap();
+
+    // The same case on an unstable vehicle: fails, and must not touch the good result.
+    let unstable = tmp.path().join("unstable.toml");
+    let out = run(&[OsStr::new("--vehicle"), unstable.as_os_str()]);
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    assert_eq!(
+        std::fs::read(out_dir.join("reuse.csv")).unwrap(),
+        csv_before
+    );
+    assert_eq!(
+        std::fs::read(out_dir.join("summary.json")).unwrap(),
+        summary_before
+    );
+    assert!(out_dir.join("reuse.diverged.csv").is_file());
+    assert_no_partial_files(&out_dir);
+
+    // A bad argument fails before anything is opened.
+    let out = run(&[OsStr::new("--dt=-1")]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert_eq!(
+        std::fs::read(out_dir.join("reuse.csv")).unwrap(),
+        csv_before
+    );
+    assert_no_partial_files(&out_dir);
+}

@@ -1,0 +1,10 @@
+//! The cross-module integration tests, in one binary (one link, one process start):
+//! analytic reference problems, structural invariants (proptest), integrator convergence and
+//! call counts, and the command-line interface.
+
+mod analytic;
+mod cli;
+mod integrators;
+mod invariants;
+mod reproduction;
+mod validation;
