@@ -21,12 +21,15 @@ pub(super) fn check(path: &Path, out: &mut dyn Write) -> Result<(), CliError> {
         let s = &sc.settings;
         writeln!(
             out,
-            "  {} s at dt = {} s ({} steps) with {}, inputs {:?}, every {} step(s) recorded",
+            "  {} s at dt = {} s ({} steps) with {}, inputs {}, every {} step(s) recorded",
             s.duration_s,
             s.dt_s,
             s.steps(),
             s.method,
-            s.input_timing,
+            match s.input_timing {
+                crate::config::InputTiming::Held => "held over each step",
+                crate::config::InputTiming::Stage => "evaluated at stage times",
+            },
             s.decimation
         )?;
         writeln!(out, "  vehicle {}", sc.vehicle_path.display())?;
@@ -74,8 +77,8 @@ fn describe_vehicle(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
         Some((roll, pitch)) => writeln!(
             out,
             "  static trim at rest: roll {:.3} deg, pitch {:.3} deg",
-            roll.to_degrees(),
-            pitch.to_degrees()
+            roll.to_degrees() + 0.0,
+            pitch.to_degrees() + 0.0
         )?,
         None => writeln!(
             out,

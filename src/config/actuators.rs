@@ -101,6 +101,13 @@ pub(super) fn build_surfaces(
     let mut out = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
         let key = |k: &str| format!("control_surface[{i}].{k}");
+        if !super::is_safe_name(&c.name) {
+            return Err(src.invalid(
+                &key("name"),
+                "a name of letters, digits, '_', '-', '.' (it names CSV columns)",
+                format!("{:?}", c.name),
+            ));
+        }
         if cfgs[..i].iter().any(|o| o.name == c.name) {
             return Err(src.invalid(
                 &key("name"),
@@ -144,8 +151,17 @@ pub(super) fn build_surfaces(
             (Some(cp), None, None) => (Vector3::from(cp), Vector3::zeros()),
             (None, Some(h), Some(a)) => (Vector3::from(h), Vector3::from(a)),
             _ => {
+                let first_given = if c.centre_of_pressure_m.is_some() {
+                    "centre_of_pressure_m"
+                } else if c.hinge_point_m.is_some() {
+                    "hinge_point_m"
+                } else if c.cp_arm_m.is_some() {
+                    "cp_arm_m"
+                } else {
+                    "name"
+                };
                 return Err(src.invalid(
-                    &key("centre_of_pressure_m"),
+                    &key(first_given),
                     "given alone, or replaced by both hinge_point_m and cp_arm_m",
                     format!(
                         "centre_of_pressure_m {}, hinge_point_m {}, cp_arm_m {}",
@@ -188,6 +204,13 @@ pub(super) fn build_thrusters(
     let mut out = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
         let key = |k: &str| format!("thruster[{i}].{k}");
+        if !super::is_safe_name(&c.name) || c.name == "all" {
+            return Err(src.invalid(
+                &key("name"),
+                "a name of letters, digits, '_', '-', '.' other than `all` (it names CSV columns)",
+                format!("{:?}", c.name),
+            ));
+        }
         if cfgs[..i].iter().any(|o| o.name == c.name) {
             return Err(src.invalid(
                 &key("name"),

@@ -22,3 +22,14 @@ pub use vehicle::{
     AddedMassConfig, DampingConfig, EnvironmentConfig, RestoringConfig, RigidBodyConfig,
     VehicleConfig, load_vehicle,
 };
+
+/// Whether `name` can be used as a file name and a CSV column stem: non-empty, ASCII letters,
+/// digits, `_`, `-` and `.`, not starting with `.` (so it cannot climb out of the output
+/// directory or hide a file).
+pub fn is_safe_name(name: &str) -> bool {
+    !name.is_empty()
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}

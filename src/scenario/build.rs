@@ -85,6 +85,13 @@ pub(super) fn from_config(
             .to_string()
     });
     check_sections(cfg, src)?;
+    if !crate::config::is_safe_name(&name) {
+        return Err(src.invalid(
+            "name",
+            "a file-name-safe name (letters, digits, '_', '-', '.'; not starting with '.')",
+            format!("{name:?}"),
+        ));
+    }
     let ctx = Ctx {
         src,
         vehicle: &vehicle,
@@ -148,9 +155,10 @@ pub(super) fn from_config(
             let mut act = ActuatorSchedule::default();
             ctx.constant_thrust(&mut act, "zigzag", z.thruster_v, z.thruster_fraction)?;
             let mask = ctx.surfaces("zigzag.surface", z.surface.as_deref().unwrap_or("rudder"))?;
-            let window = z
-                .metrics_window_s
-                .unwrap_or([20f64.min(cfg.duration_s), cfg.duration_s]);
+            // Default window: after the first 20 s (the start-up transient), or the whole run
+            // when it is shorter.
+            let t0 = if cfg.duration_s > 20.0 { 20.0 } else { 0.0 };
+            let window = z.metrics_window_s.unwrap_or([t0, cfg.duration_s]);
             if !(window[0] >= 0.0 && window[0] < window[1]) {
                 return Err(src.invalid(
                     "zigzag.metrics_window_s",
@@ -397,6 +405,13 @@ impl Ctx<'_> {
         }
         for (target, sc) in fractions {
             let k = format!("{section}.thruster_fraction.{target}");
+            let values = sc
+                .value
+                .into_iter()
+                .chain(sc.points.iter().flatten().map(|p| p[1]));
+            if let Some(f) = values.into_iter().find(|f| !(-1.0..=1.0).contains(f)) {
+                return Err(self.src.invalid(&k, "fractions in [-1, 1]", f));
+            }
             let sig = self.signal(&k, sc)?;
             for i in self.thrusters(&k, target)? {
                 act.set_thruster(i, sig.scaled(self.vehicle.thrusters()[i].max_command_v()));

@@ -45,6 +45,8 @@ pub struct Zigzag {
     sums: (f64, f64, u64),
     last_t: f64,
     last_val: f64,
+    /// Heading of the last accepted state, unwrapped, rad.
+    psi_unwrapped: f64,
 }
 
 impl Zigzag {
@@ -78,11 +80,19 @@ impl Zigzag {
             sums: (0.0, 0.0, 0),
             last_t: 0.0,
             last_val: 0.0,
+            psi_unwrapped: psi0_rad,
         }
     }
 
+    /// Heading change from ψ₀, continuous through ±180°: the last accepted heading plus the
+    /// smallest signed step to `x`'s heading (steps are far below 180°).
     fn delta_psi(&self, x: &StateVector) -> f64 {
-        ssa(heading(x) - self.psi0)
+        self.psi_unwrapped + ssa(heading(x) - self.psi_unwrapped) - self.psi0
+    }
+
+    /// Accepts `x` as the new reference for unwrapping the heading.
+    fn accept(&mut self, x: &StateVector) {
+        self.psi_unwrapped = self.delta_psi(x) + self.psi0;
     }
 
     /// g(x) = (target·Δψ or |Δψ|) - ψ_s: crosses zero upward at a reversal.
@@ -168,11 +178,13 @@ impl Driver for Zigzag {
     }
 
     fn on_event(&mut self, t: f64, x: &mut StateVector) -> Flow {
+        self.accept(x);
         self.reverse(t, x);
         Flow::Continue
     }
 
     fn after_step(&mut self, t: f64, x: &StateVector) -> Flow {
+        self.accept(x);
         if self.mode == Reversal::Step && self.switch_function(x) >= 0.0 {
             self.reverse(t, x);
         }

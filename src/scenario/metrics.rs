@@ -198,8 +198,16 @@ impl TurnTrack {
         });
         let map = out.as_object_mut().expect("json object");
         if total.abs() < std::f64::consts::TAU {
-            map.insert("steady_turning_diameter_m".into(), Value::Null);
-            map.insert("steady_turning_diameter_2u_r_m".into(), Value::Null);
+            for key in [
+                "steady_turning_diameter_m",
+                "steady_turning_diameter_2u_r_m",
+                "descent_rate_m_s",
+                "steady_speed_m_s",
+                "mean_pitch_deg",
+                "steady_window_s",
+            ] {
+                map.insert(key.into(), Value::Null);
+            }
             map.insert(
                 "note".into(),
                 json!(format!(

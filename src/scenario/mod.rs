@@ -164,6 +164,7 @@ impl Scenario {
             final_state_json(outcome.t_s, &outcome.state),
         );
         map.insert("steps".into(), json!(outcome.steps));
+        positive_zeros(&mut metrics);
         Ok(CaseResult {
             name: case.name.clone(),
             outcome,
@@ -272,6 +273,20 @@ impl Observer for Recorder<'_> {
         }
         self.row.extend_from_slice(s.extras);
         self.csv.write_row(&self.row)
+    }
+}
+
+/// Rewrites every -0.0 in a JSON tree as 0.0 (a sign on zero means nothing to a reader).
+fn positive_zeros(v: &mut Value) {
+    match v {
+        Value::Number(n)
+            if n.as_f64() == Some(0.0) && n.as_f64().is_some_and(f64::is_sign_negative) =>
+        {
+            *v = json!(0.0);
+        }
+        Value::Array(a) => a.iter_mut().for_each(positive_zeros),
+        Value::Object(o) => o.values_mut().for_each(positive_zeros),
+        _ => {}
     }
 }
 

@@ -8,3 +8,4 @@ mod integrators;
 mod invariants;
 mod reproduction;
 mod validation;
+mod vehicles;
