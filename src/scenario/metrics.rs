@@ -278,6 +278,49 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
+    /// A track on an exact circle of radius R, starting at the origin heading north and turning
+    /// to starboard: advance and transfer at 90° are R, the tactical diameter 2R.
+    #[test]
+    fn turning_metrics_of_an_exact_circle() {
+        use crate::math::{Attitude, EulerZyx};
+        let r = 20.0;
+        let omega = 0.1; // rad/s
+        let mut track = TurnTrack::default();
+        for k in 0..=1000 {
+            let t = k as f64 * 0.1;
+            let psi = omega * t;
+            let s = State {
+                p_n_m: Vector3::new(r * psi.sin(), r * (1.0 - psi.cos()), 3.0 + 0.1 * t),
+                attitude: Attitude::from_euler_zyx(EulerZyx {
+                    roll: 0.0,
+                    pitch: 0.0,
+                    yaw: psi,
+                }),
+                v_b_m_s: Vector3::new(omega * r, 0.0, 0.0),
+                omega_b_rad_s: Vector3::new(0.0, 0.0, omega),
+            };
+            track.push(t, &s.to_vector());
+        }
+        let m = track.to_json();
+        let get = |k: &str| m[k].as_f64().unwrap();
+        // Linear interpolation between 0.1 s samples of a 20 m circle: 1e-3 m.
+        assert_relative_eq!(get("advance_m"), r, epsilon = 1e-3);
+        assert_relative_eq!(get("transfer_m"), r, epsilon = 1e-3);
+        assert_relative_eq!(get("tactical_diameter_m"), 2.0 * r, epsilon = 1e-3);
+        assert_relative_eq!(get("steady_turning_diameter_m"), 2.0 * r, epsilon = 1e-9);
+        assert_relative_eq!(
+            get("steady_turning_diameter_2u_r_m"),
+            2.0 * r,
+            epsilon = 1e-9
+        );
+        assert_relative_eq!(get("descent_rate_m_s"), 0.1, epsilon = 1e-12);
+        assert_relative_eq!(
+            get("heading_change_deg"),
+            100.0f64.to_degrees() * omega,
+            epsilon = 1e-9
+        );
+    }
+
     #[test]
     fn circle_fit_recovers_centre_and_radius() {
         let pts: Vec<(f64, f64)> = (0..300)

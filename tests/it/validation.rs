@@ -223,3 +223,55 @@ fn val_icinco2019_saved_run_trajectory() {
         );
     }
 }
+
+/// The interpolated zigzag reversal is located inside the step, so it does not depend on dt;
+/// the step-boundary reversal moves with dt by up to one step.
+#[test]
+fn interpolated_zigzag_reversal_is_independent_of_dt() {
+    let times = |dt: f64, interpolated: bool| {
+        let path = data("scenarios/icinco2019/zigzag.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let text = text
+            .replace("duration_s = 100.0", "duration_s = 40.0")
+            .replace("dt_s = 0.01", &format!("dt_s = {dt}"))
+            .replace(
+                "reversal = \"step\"",
+                if interpolated {
+                    "reversal = \"interpolated\""
+                } else {
+                    "reversal = \"step\""
+                },
+            );
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("zz.toml");
+        std::fs::write(
+            &file,
+            text.replace("../../vehicles", &data("vehicles").display().to_string()),
+        )
+        .unwrap();
+        let sc = Scenario::load(&file, &Overrides::default()).unwrap();
+        let r = sc.simulate_all().remove(0).unwrap();
+        list(&r.metrics, "execute_times_s")
+    };
+    let coarse = times(0.01, true);
+    let fine = times(0.001, true);
+    assert_eq!(coarse.len(), 2);
+    for (a, b) in coarse.iter().zip(&fine) {
+        // BS3's global error at dt = 0.01 on this smooth trajectory moves the crossing by
+        // ~1e-6 s; the event is located to 1e-10 s.
+        assert!((a - b).abs() < 1e-5, "{coarse:?} vs {fine:?}");
+    }
+    // Step-boundary reversals sit on the grid; the first comes after the located crossing by
+    // less than dt (later ones also carry the delay of the earlier reversals).
+    let stepped = times(0.01, false);
+    assert!(
+        stepped[0] >= coarse[0] && stepped[0] - coarse[0] < 0.01 + 1e-9,
+        "{stepped:?} vs {coarse:?}"
+    );
+    for s in &stepped {
+        assert!(
+            (s * 100.0 - (s * 100.0).round()).abs() < 1e-6,
+            "{stepped:?}"
+        );
+    }
+}

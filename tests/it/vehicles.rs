@@ -202,8 +202,7 @@ fn published_surface_and_thruster_wrenches_equal_the_reference_formulas() {
             assert!(pair[3].abs() < 1e-12 && pair[5].abs() < 1e-12);
             // Thruster: 33.806 N at 12 V (PWM 1800) along +x at (0.02, 0, 0); torque off.
             assert!(
-                (loads.thrusters[0] - Vector6::new(33.806472, 0.0, 0.0, 0.0, 0.0, 0.0))
-                    .amax()
+                (loads.thrusters[0] - Vector6::new(33.806472, 0.0, 0.0, 0.0, 0.0, 0.0)).amax()
                     < 1e-12
             );
         }
@@ -376,4 +375,34 @@ fn every_acutus_scenario_loads() {
         let sc = acutus::scenario::Scenario::load(&data(rel), &Overrides::default()).unwrap();
         assert_eq!(sc.vehicle.name(), "acutus", "{rel}");
     }
+}
+
+#[test]
+fn thruster_lag_is_first_order() {
+    use acutus::config::{Source, VehicleConfig};
+    let (mut cfg, src) = VehicleConfig::load(&data("vehicles/acutus/vehicle.toml")).unwrap();
+    let tau = 0.08;
+    cfg.thruster[0].time_constant_s = tau;
+    let v = cfg
+        .build(&Source::from_text(src.path(), src.text().to_string()))
+        .unwrap();
+    let mut x = State::at_rest(Vector3::new(0.0, 0.0, 10.0), EulerZyx::default()).to_vector();
+    let mut inputs = Inputs::default();
+    inputs.thrusters_v[0] = 12.0;
+    let rk4 = acutus::integrator::Method::Rk4.tableau();
+    let h = 0.001;
+    for k in 0..80 {
+        x = v.step(&rk4, k as f64 * h, h, &x, |_, _| inputs);
+    }
+    // After one time constant the applied voltage is V (1 - e^-1); RK4 at h = tau/80 is exact
+    // to ~1e-9 V on this linear equation.
+    let applied = v.thruster_voltage(0, &x, &inputs);
+    assert!(
+        (applied - 12.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-8,
+        "{applied}"
+    );
+    // Without the lag the command acts at once, limited to ±V_max.
+    let plain = corrected();
+    inputs.thrusters_v[0] = 20.0;
+    assert_eq!(plain.thruster_voltage(0, &x, &inputs), 16.0);
 }
