@@ -3,6 +3,7 @@
 
 mod check;
 mod estimate;
+mod progress;
 
 pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs};
 
@@ -10,7 +11,7 @@ use crate::Error;
 use crate::config::Overrides;
 use crate::scenario::Scenario;
 use clap::{Parser, Subcommand};
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 /// acutus: simulate hybrid aerial-underwater robots (Fossen 6-DOF hull dynamics).
@@ -147,7 +148,13 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let dir = a
         .output
         .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
-    let summary = scenario.run(&dir)?;
+    let bar = progress::Bar::new(
+        scenario.total_steps(),
+        !a.quiet && std::io::stderr().is_terminal(),
+    );
+    let summary = scenario.run_with_progress(&dir, &|n| bar.advance(n));
+    bar.finish();
+    let summary = summary?;
     if !a.quiet {
         let cases = summary["cases"].as_array().map_or(0, |c| c.len());
         writeln!(

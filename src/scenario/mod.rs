@@ -97,12 +97,27 @@ impl Scenario {
     /// partial series is kept as `DIR/<case>.diverged.csv`, no summary is written, and the first
     /// error in case order is returned.
     pub fn run(&self, out_dir: &Path) -> Result<Value, Error> {
+        self.run_with_progress(out_dir, &|_| {})
+    }
+
+    /// Total number of steps over all cases (for progress reporting).
+    pub fn total_steps(&self) -> u64 {
+        self.settings.steps() * self.cases.len() as u64
+    }
+
+    /// [`Scenario::run`], calling `progress(n)` as each further `n` steps complete (from the
+    /// worker threads, every [`PROGRESS_STEPS`] steps of a case and at its end).
+    pub fn run_with_progress(
+        &self,
+        out_dir: &Path,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Value, Error> {
         std::fs::create_dir_all(out_dir)
             .map_err(|e| OutputError::io(out_dir, "create directory", e))?;
         let results: Vec<Result<CaseResult, Error>> = self
             .cases
             .par_iter()
-            .map(|c| self.run_case(c, Some(out_dir)))
+            .map(|c| self.run_case_with_progress(c, Some(out_dir), progress))
             .collect();
         let mut cases = Vec::with_capacity(results.len());
         for (case, r) in self.cases.iter().zip(results) {
@@ -133,7 +148,22 @@ impl Scenario {
 
     /// Runs one case; writes its CSV into `out_dir` when given.
     pub fn run_case(&self, case: &Case, out_dir: Option<&Path>) -> Result<CaseResult, Error> {
-        let mut track = TrackMetrics::default();
+        self.run_case_with_progress(case, out_dir, &|_| {})
+    }
+
+    fn run_case_with_progress(
+        &self,
+        case: &Case,
+        out_dir: Option<&Path>,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<CaseResult, Error> {
+        let mut track = (
+            TrackMetrics::default(),
+            Progress {
+                report: progress,
+                pending: 0,
+            },
+        );
         let (outcome, mut metrics) = match &case.plan {
             Plan::Schedule(s) => {
                 let mut d = s.clone();
@@ -154,7 +184,8 @@ impl Scenario {
             }
         };
         let map = metrics.as_object_mut().expect("metrics are a JSON object");
-        if let Value::Object(t) = track.to_json() {
+        progress(track.1.pending);
+        if let Value::Object(t) = track.0.to_json() {
             for (k, v) in t {
                 map.entry(k).or_insert(v);
             }
@@ -177,7 +208,7 @@ impl Scenario {
         name: &str,
         out_dir: Option<&Path>,
         driver: &mut D,
-        track: &mut TrackMetrics,
+        track: &mut (TrackMetrics, Progress<'_>),
     ) -> Result<RunOutcome, Error> {
         let x0 = self.initial.to_vector();
         let Some(dir) = out_dir else {
@@ -209,6 +240,26 @@ impl Scenario {
             }
             Err(RunError::Output(e)) => Err(e.into()),
         }
+    }
+}
+
+/// Steps between progress reports.
+pub const PROGRESS_STEPS: u64 = 10_000;
+
+/// Counts observed steps and reports them in batches.
+struct Progress<'a> {
+    report: &'a (dyn Fn(u64) + Sync),
+    pending: u64,
+}
+
+impl Observer for Progress<'_> {
+    fn observe(&mut self, _s: &Sample<'_>) -> Result<(), OutputError> {
+        self.pending += 1;
+        if self.pending >= PROGRESS_STEPS {
+            (self.report)(self.pending);
+            self.pending = 0;
+        }
+        Ok(())
     }
 }
 
