@@ -124,6 +124,7 @@ fn run(steps: u64, timing: InputTiming) -> usize {
         duration_s: steps as f64 * 0.01,
         input_timing: timing,
         decimation: 1,
+        t0_s: 0.0,
     };
     let x0: StateVector = fixtures::cylinder_in_motion();
     let mut obs = Discard(0);

@@ -1,13 +1,18 @@
-//! Actuators that act on the hull: control surfaces (rudder, flaps; paper eq. 2-9) and
-//! thrusters (command in volts; thrust and reaction torque from a table).
+//! Actuators: control surfaces (rudder, flaps; paper eq. 2-9) and thrusters (command in volts;
+//! thrust and reaction torque from a table), which act in water, and rotors (thrust and drag
+//! torque from rotor speed), which act in air.
 
 mod control_surface;
+mod rotor;
 mod thruster;
 
 pub use control_surface::{ControlSurface, CpArm, SurfaceKind, SurfaceLoads};
+pub use rotor::{Rotor, RotorCurve};
 pub use thruster::Thruster;
 
 /// Most control surfaces a vehicle may have (inputs are fixed-size arrays: no allocation).
 pub const MAX_SURFACES: usize = 8;
 /// Most thrusters a vehicle may have.
 pub const MAX_THRUSTERS: usize = 4;
+/// Most rotors a vehicle may have.
+pub const MAX_ROTORS: usize = 8;

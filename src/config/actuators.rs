@@ -1,7 +1,10 @@
 //! `[[control_surface]]` and `[[thruster]]` sections of a vehicle file.
 
 use super::{ConfigError, Source, positive};
-use crate::actuators::{ControlSurface, CpArm, MAX_SURFACES, MAX_THRUSTERS, SurfaceKind, Thruster};
+use crate::actuators::{
+    ControlSurface, CpArm, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, RotorCurve, SurfaceKind,
+    Thruster,
+};
 use crate::math::{Extrapolation, Table, XColumn};
 use nalgebra::{Unit, Vector3};
 use serde::Deserialize;
@@ -240,6 +243,133 @@ pub(super) fn build_thrusters(
             (0, 1),
             c.max_command_v,
             c.time_constant_s,
+        ));
+    }
+    Ok(out)
+}
+
+/// One `[[rotor]]`: an aerial rotor (acts only in air).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorConfig {
+    /// Unique name.
+    pub name: String,
+    /// Position of the rotor hub in {b}, m.
+    pub position_m: [f64; 3],
+    /// Thrust direction in {b} (normalised at load; default [0, 0, -1]: up for a level vehicle).
+    #[serde(default = "up")]
+    pub axis: [f64; 3],
+    /// +1: the rotor spins right-handed about `axis`; -1: left-handed.
+    pub spin: f64,
+    /// Thrust coefficient k_T in T = k_T ω², N·s² (with `k_q_n_m_s2`; or give tables).
+    pub k_t_n_s2: Option<f64>,
+    /// Drag-torque coefficient k_Q in Q = k_Q ω², N·m·s².
+    pub k_q_n_m_s2: Option<f64>,
+    /// CSV table of thrust against speed: columns `rotor_rpm` (or `rotor_rad_s`), `thrust_n`.
+    pub thrust_table: Option<String>,
+    /// CSV table of drag torque against speed: columns `rotor_rpm` (or `rotor_rad_s`),
+    /// `torque_n_m`.
+    pub torque_table: Option<String>,
+    /// Extrapolation of the tables (default `clamp`).
+    #[serde(default = "clamp_policy")]
+    pub extrapolation: Extrapolation,
+    /// Lowest speed, rpm, >= 0 (default 0).
+    #[serde(default)]
+    pub min_speed_rpm: f64,
+    /// Highest speed, rpm, >= min_speed_rpm.
+    pub max_speed_rpm: f64,
+    /// Motor time constant T_m, s, >= 0 (default 0: none).
+    #[serde(default)]
+    pub time_constant_s: f64,
+    /// Rotor (propeller and motor bell) inertia about its axis, kg·m², >= 0 (default 0).
+    #[serde(default)]
+    pub inertia_kg_m2: f64,
+}
+
+fn up() -> [f64; 3] {
+    [0.0, 0.0, -1.0]
+}
+
+const RPM: f64 = std::f64::consts::PI / 30.0;
+
+pub(super) fn build_rotors(src: &Source, cfgs: &[RotorConfig]) -> Result<Vec<Rotor>, ConfigError> {
+    if cfgs.len() > MAX_ROTORS {
+        return Err(src.invalid("rotor", format!("at most {MAX_ROTORS} entries"), cfgs.len()));
+    }
+    let mut out = Vec::with_capacity(cfgs.len());
+    for (i, c) in cfgs.iter().enumerate() {
+        let key = |k: &str| format!("rotor[{i}].{k}");
+        if !super::is_safe_name(&c.name) || c.name == "all" {
+            return Err(src.invalid(
+                &key("name"),
+                "a name of letters, digits, '_', '-', '.' other than `all` (it names CSV columns)",
+                format!("{:?}", c.name),
+            ));
+        }
+        if cfgs[..i].iter().any(|o| o.name == c.name) {
+            return Err(src.invalid(&key("name"), "unique among rotors", format!("{:?}", c.name)));
+        }
+        let axis = unit(src, &key("axis"), c.axis)?;
+        if c.spin != 1.0 && c.spin != -1.0 {
+            return Err(src.invalid(&key("spin"), "+1 or -1", c.spin));
+        }
+        if c.min_speed_rpm < 0.0 {
+            return Err(src.invalid(&key("min_speed_rpm"), ">= 0", c.min_speed_rpm));
+        }
+        if c.max_speed_rpm < c.min_speed_rpm {
+            return Err(src.invalid(
+                &key("max_speed_rpm"),
+                format!(">= min_speed_rpm ({} rpm)", c.min_speed_rpm),
+                c.max_speed_rpm,
+            ));
+        }
+        for (k, v) in [
+            ("time_constant_s", c.time_constant_s),
+            ("inertia_kg_m2", c.inertia_kg_m2),
+        ] {
+            if v < 0.0 {
+                return Err(src.invalid(&key(k), ">= 0", v));
+            }
+        }
+        let speed = [
+            XColumn {
+                name: "rotor_rpm",
+                to_si: RPM,
+            },
+            XColumn {
+                name: "rotor_rad_s",
+                to_si: 1.0,
+            },
+        ];
+        let curve = match (c.k_t_n_s2, c.k_q_n_m_s2, &c.thrust_table, &c.torque_table) {
+            (Some(kt), Some(kq), None, None) => {
+                positive(src, &key("k_t_n_s2"), kt)?;
+                if kq < 0.0 {
+                    return Err(src.invalid(&key("k_q_n_m_s2"), ">= 0", kq));
+                }
+                RotorCurve::Quadratic { k_t: kt, k_q: kq }
+            }
+            (None, None, Some(t), Some(q)) => RotorCurve::Tables {
+                thrust: Table::from_csv(&src.resolve(t), &speed, &["thrust_n"], c.extrapolation)?,
+                torque: Table::from_csv(&src.resolve(q), &speed, &["torque_n_m"], c.extrapolation)?,
+            },
+            _ => {
+                return Err(src.invalid(
+                    &key("k_t_n_s2"),
+                    "given with k_q_n_m_s2, or replaced by thrust_table with torque_table",
+                    "another combination",
+                ));
+            }
+        };
+        out.push(Rotor::new(
+            c.name.clone(),
+            Vector3::from(c.position_m),
+            axis,
+            c.spin,
+            curve,
+            (c.min_speed_rpm * RPM, c.max_speed_rpm * RPM),
+            c.time_constant_s,
+            c.inertia_kg_m2,
         ));
     }
     Ok(out)

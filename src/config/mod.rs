@@ -8,7 +8,7 @@ mod scenario;
 mod source;
 mod vehicle;
 
-pub use actuators::{ControlSurfaceConfig, ThrusterConfig};
+pub use actuators::{ControlSurfaceConfig, RotorConfig, ThrusterConfig};
 pub use error::ConfigError;
 pub use matrix::SquareMatrix;
 pub use scenario::{
@@ -19,8 +19,8 @@ pub use scenario::{
 pub use source::Source;
 pub(crate) use vehicle::positive;
 pub use vehicle::{
-    AddedMassConfig, DampingConfig, EnvironmentConfig, RestoringConfig, RigidBodyConfig,
-    VehicleConfig, load_vehicle,
+    AddedMassConfig, AerialConfig, DampingConfig, EnvironmentConfig, RestoringConfig,
+    RigidBodyConfig, VehicleConfig, load_vehicle,
 };
 
 /// Whether `name` can be used as a file name and a CSV column stem: non-empty, ASCII letters,

@@ -58,6 +58,10 @@ pub struct ScenarioConfig {
     pub vehicle: String,
     /// Simulated time, s, > 0.
     pub duration_s: f64,
+    /// Time at which the run starts, s (default 0): the clock runs from here for `duration_s`,
+    /// and schedules are read in this clock.
+    #[serde(default)]
+    pub start_time_s: f64,
     /// Fixed step, s, in (0, duration_s] (default 0.01).
     #[serde(default = "default_dt")]
     pub dt_s: f64,

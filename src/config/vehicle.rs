@@ -1,7 +1,10 @@
 //! Vehicle files (`vehicle.toml`): serde structs mirroring the file, and validation into a
 //! [`Vehicle`].
 
-use super::actuators::{ControlSurfaceConfig, ThrusterConfig, build_surfaces, build_thrusters};
+use super::actuators::{
+    ControlSurfaceConfig, RotorConfig, ThrusterConfig, build_rotors, build_surfaces,
+    build_thrusters,
+};
 use super::{ConfigError, Source, SquareMatrix};
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::rigid_body::RigidBody;
@@ -37,6 +40,35 @@ pub struct VehicleConfig {
     /// `[[thruster]]` entries.
     #[serde(default)]
     pub thruster: Vec<ThrusterConfig>,
+    /// `[[rotor]]` entries.
+    #[serde(default)]
+    pub rotor: Vec<RotorConfig>,
+    /// `[aerial]`: the vehicle in air (default: the same rigid body, weight only, no drag).
+    #[serde(default)]
+    pub aerial: AerialConfig,
+}
+
+/// `[aerial]`: the rigid body in air (paper eq. 11a) where it differs from `[rigid_body]`
+/// (arms extended), and the aerial body drag, `τ_drag = -(L ν + Q ν|ν|)` per axis.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AerialConfig {
+    /// Mass in air, kg (default `rigid_body.mass_kg`).
+    pub mass_kg: Option<f64>,
+    /// Centre of gravity in air, {b}, m (default `rigid_body.cg_m`).
+    pub cg_m: Option<[f64; 3]>,
+    /// Inertia about the CG in air, kg·m² (default `rigid_body.inertia_kg_m2`).
+    pub inertia_kg_m2: Option<SquareMatrix<3>>,
+    /// Include C_RB(ν)ν in air (default `rigid_body.coriolis`).
+    pub coriolis: Option<bool>,
+    /// Weight in air, N (default: the aerial mass times g).
+    pub weight_n: Option<f64>,
+    /// Linear drag coefficients per axis [X_u, Y_v, Z_w, K_p, M_q, N_r], SI (default 0).
+    #[serde(default)]
+    pub drag_linear_si: [f64; 6],
+    /// Quadratic drag coefficients per axis, SI (default 0).
+    #[serde(default)]
+    pub drag_quadratic_si: [f64; 6],
 }
 
 /// `[environment]`: physical constants.
@@ -322,7 +354,60 @@ impl VehicleConfig {
             .unwrap_or_else(|| default_name(src.path()));
         let surfaces = build_surfaces(src, &self.control_surface)?;
         let thrusters = build_thrusters(src, &self.thruster)?;
-        Ok(Vehicle::new(name, environment, hull).with_actuators(surfaces, thrusters))
+        let rotors = build_rotors(src, &self.rotor)?;
+        let aerial = self.build_aerial(src, &environment, rotors)?;
+        Ok(Vehicle::new(name, environment, hull)
+            .with_actuators(surfaces, thrusters)
+            .with_aerial(aerial))
+    }
+
+    fn build_aerial(
+        &self,
+        src: &Source,
+        env: &Environment,
+        rotors: Vec<crate::actuators::Rotor>,
+    ) -> Result<crate::vehicle::Aerial, ConfigError> {
+        let a = &self.aerial;
+        let rb = &self.rigid_body;
+        let mass = a.mass_kg.unwrap_or(rb.mass_kg);
+        positive(src, "aerial.mass_kg", mass)?;
+        let inertia = a.inertia_kg_m2.unwrap_or(rb.inertia_kg_m2).0;
+        if a.inertia_kg_m2.is_some()
+            && (asymmetry(&inertia).is_some() || inertia.cholesky().is_none())
+        {
+            return Err(src.invalid(
+                "aerial.inertia_kg_m2",
+                "symmetric positive definite",
+                fmt_matrix(&inertia),
+            ));
+        }
+        let r_g = Vector3::from(a.cg_m.unwrap_or(rb.cg_m));
+        let weight = a.weight_n.unwrap_or(mass * env.gravity_m_s2);
+        positive(src, "aerial.weight_n", weight)?;
+        for (k, v) in a
+            .drag_linear_si
+            .iter()
+            .chain(&a.drag_quadratic_si)
+            .enumerate()
+        {
+            if *v < 0.0 {
+                let key = if k < 6 {
+                    format!("aerial.drag_linear_si[{k}]")
+                } else {
+                    format!("aerial.drag_quadratic_si[{}]", k - 6)
+                };
+                return Err(src.invalid(&key, ">= 0 (drag removes energy)", v));
+            }
+        }
+        let rigid = RigidBody::new(mass, r_g, inertia, a.coriolis.unwrap_or(rb.coriolis));
+        let drag = Damping::new(
+            Matrix6::from_diagonal(&a.drag_linear_si.into()),
+            Matrix6::from_diagonal(&a.drag_quadratic_si.into()),
+        );
+        let restoring = Restoring::new(weight, 0.0, r_g, r_g);
+        let hull = Hull::new(rigid, AddedMass::zero(), drag, restoring)
+            .expect("M_RB with mass > 0 and SPD inertia is positive definite");
+        Ok(crate::vehicle::Aerial::new(hull, rotors))
     }
 }
 

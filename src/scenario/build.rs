@@ -76,6 +76,7 @@ pub(super) fn from_config(
         duration_s: cfg.duration_s,
         input_timing: cfg.input_timing,
         decimation: cfg.output.decimation,
+        t0_s: cfg.start_time_s,
     };
     let name = cfg.name.clone().unwrap_or_else(|| {
         src.path()

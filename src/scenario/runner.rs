@@ -19,6 +19,8 @@ pub struct RunSettings {
     pub input_timing: InputTiming,
     /// Record every n-th step (the first and last samples always).
     pub decimation: u64,
+    /// Time at which the run starts, s (the clock runs from t0 to t0 + duration).
+    pub t0_s: f64,
 }
 
 impl RunSettings {
@@ -34,10 +36,11 @@ impl RunSettings {
         }
     }
 
-    /// Time at the start of step k: t_k = k·h (not accumulated, so no drift), capped at the end.
+    /// Time at the start of step k: t_k = t0 + k·h (not accumulated, so no drift), capped at
+    /// the end.
     #[inline]
     pub fn time(&self, k: u64) -> f64 {
-        (k as f64 * self.dt_s).min(self.duration_s)
+        self.t0_s + (k as f64 * self.dt_s).min(self.duration_s)
     }
 }
 
@@ -62,6 +65,10 @@ pub enum StopReason {
 
 /// The inputs and discrete logic of a manoeuvre.
 pub trait Driver {
+    /// Sets the driver's continuous states (controller memory, actuator states) in the initial
+    /// state vector, before the first sample.
+    fn initialize(&mut self, _t0: f64, _x: &mut StateVector) {}
+
     /// The inputs at time `t` for state `x`. Called once per step at its start when inputs are
     /// held, or at each stage time otherwise. Must not allocate (it runs in the hot loop).
     fn inputs(&self, t: f64, x: &StateVector) -> Inputs;
@@ -243,6 +250,7 @@ pub fn simulate<D: Driver, O: Observer>(
     let n = settings.steps();
     let mut extras = vec![0.0; driver.extra_columns().len()];
     let mut x = *x0;
+    driver.initialize(settings.time(0), &mut x);
     let mut observe = |t: f64, x: &StateVector, record: bool, driver: &D, observer: &mut O| {
         let u = driver.inputs(t, x);
         if record {
@@ -252,7 +260,7 @@ pub fn simulate<D: Driver, O: Observer>(
             t_s: t,
             x,
             inputs: &u,
-            zeta: vehicle.zeta(x),
+            zeta: u.medium.zeta(),
             record,
             extras: &extras,
         })
@@ -262,7 +270,7 @@ pub fn simulate<D: Driver, O: Observer>(
         last_t_s,
         last_state: Box::new(*x),
     };
-    observe(0.0, &x, true, driver, observer)?;
+    observe(settings.time(0), &x, true, driver, observer)?;
     for k in 0..n {
         let t_end = settings.time(k + 1);
         let mut t = settings.time(k);
@@ -351,6 +359,7 @@ mod tests {
             duration_s,
             input_timing: InputTiming::Held,
             decimation: 1,
+            t0_s: 0.0,
         }
     }
 

@@ -4,12 +4,12 @@
 mod state;
 
 pub use state::{
-    AUX_DIM, IDX_AUX, IDX_POS, IDX_QUAT, IDX_RATE, IDX_VEL, STATE_DIM, State, StateVector,
-    normalize_quaternion,
+    AUX_DIM, CONTROL_DIM, IDX_AUX, IDX_CONTROL, IDX_POS, IDX_QUAT, IDX_RATE, IDX_ROTOR, IDX_VEL,
+    STATE_DIM, State, StateVector, normalize_quaternion,
 };
 pub(crate) use state::{nu_of, quaternion_of};
 
-use crate::actuators::{ControlSurface, MAX_SURFACES, MAX_THRUSTERS, Thruster};
+use crate::actuators::{ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, Thruster};
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::integrator::ButcherTableau;
 use crate::math::{quaternion_rate, rotation_from_wxyz};
@@ -157,6 +157,64 @@ pub struct Inputs {
     pub surfaces_rad: [f64; MAX_SURFACES],
     /// Command of each thruster, in the vehicle's order, V (limited to ±V_max).
     pub thrusters_v: [f64; MAX_THRUSTERS],
+    /// Speed command of each rotor, in the vehicle's order, rad/s (limited to its range).
+    pub rotors_rad_s: [f64; MAX_ROTORS],
+    /// The medium whose dynamics apply (paper eq. 12: ζ = 1 in air, 0 in water).
+    pub medium: Medium,
+    /// Time derivatives of the continuous-time controller states (state slots from
+    /// [`IDX_CONTROL`]), computed by the controller from the same state: the solver integrates
+    /// them with the body.
+    pub control_dot: [f64; CONTROL_DIM],
+}
+
+/// Which dynamics apply.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Medium {
+    /// Underwater: M = M_RB + M_A, hydrodynamic damping, buoyancy; thrusters and control
+    /// surfaces act, rotors do not.
+    #[default]
+    Water,
+    /// In air: M = M_RB, aerial drag, weight only; rotors act, thrusters and surfaces do not.
+    Air,
+}
+
+impl Medium {
+    /// ζ of the paper's eq. (12): 1 in air, 0 in water.
+    pub fn zeta(self) -> f64 {
+        match self {
+            Medium::Water => 0.0,
+            Medium::Air => 1.0,
+        }
+    }
+}
+
+/// The vehicle in air (paper eq. 11a): the rigid body (possibly with its own CG and inertia:
+/// arms extended), no added mass, aerial body drag in place of hydrodynamic damping, weight
+/// without buoyancy, and the rotors.
+#[derive(Debug, Clone)]
+pub struct Aerial {
+    hull: Hull,
+    rotors: Vec<Rotor>,
+}
+
+impl Aerial {
+    /// Aerial model from its hull terms (added mass zero, buoyancy zero) and rotors (at most
+    /// [`MAX_ROTORS`]).
+    pub fn new(hull: Hull, mut rotors: Vec<Rotor>) -> Self {
+        debug_assert!(rotors.len() <= MAX_ROTORS);
+        rotors.truncate(MAX_ROTORS);
+        Self { hull, rotors }
+    }
+
+    /// The hull terms in air.
+    pub fn hull(&self) -> &Hull {
+        &self.hull
+    }
+
+    /// The rotors, in input order.
+    pub fn rotors(&self) -> &[Rotor] {
+        &self.rotors
+    }
 }
 
 /// The wrenches acting on the vehicle at one state, term by term ({b}, about o_b, N and N·m).
@@ -175,6 +233,8 @@ pub struct Loads {
     pub thrusters: [Vector6<f64>; MAX_THRUSTERS],
     /// The external wrench rotated into {b}.
     pub external: Vector6<f64>,
+    /// All rotors together, gyroscopic torque included (zero in water).
+    pub rotors: Vector6<f64>,
 }
 
 impl Loads {
@@ -186,6 +246,7 @@ impl Loads {
             + self.external
             + self.surfaces.iter().sum::<Vector6<f64>>()
             + self.thrusters.iter().sum::<Vector6<f64>>()
+            + self.rotors
     }
 }
 
@@ -197,17 +258,56 @@ pub struct Vehicle {
     hull: Hull,
     surfaces: Vec<ControlSurface>,
     thrusters: Vec<Thruster>,
+    aerial: Aerial,
 }
 
 impl Vehicle {
-    /// Assembles a vehicle without actuators.
+    /// Assembles a vehicle without actuators. In air it is the same rigid body with weight
+    /// only and no drag until [`Vehicle::with_aerial`] says otherwise.
     pub fn new(name: impl Into<String>, environment: Environment, hull: Hull) -> Self {
+        let rs = hull.restoring().without_buoyancy();
+        let air = Hull::new(
+            hull.rigid_body().clone(),
+            AddedMass::zero(),
+            Damping::zero(),
+            rs,
+        )
+        .expect("M_RB alone is positive definite: mass > 0 and inertia SPD");
         Self {
             name: name.into(),
             environment,
             hull,
             surfaces: Vec::new(),
             thrusters: Vec::new(),
+            aerial: Aerial::new(air, Vec::new()),
+        }
+    }
+
+    /// Sets the aerial model.
+    pub fn with_aerial(mut self, aerial: Aerial) -> Self {
+        self.aerial = aerial;
+        self
+    }
+
+    /// The aerial model.
+    pub fn aerial(&self) -> &Aerial {
+        &self.aerial
+    }
+
+    /// The rotors, in input order.
+    pub fn rotors(&self) -> &[Rotor] {
+        &self.aerial.rotors
+    }
+
+    /// Speed of rotor k, rad/s: the lagged state when it has a motor time constant, else the
+    /// limited command.
+    #[inline]
+    pub fn rotor_speed(&self, k: usize, x: &StateVector, inputs: &Inputs) -> f64 {
+        let r = &self.aerial.rotors[k];
+        if r.time_constant_s() > 0.0 {
+            x[IDX_ROTOR + k]
+        } else {
+            r.clamp(inputs.rotors_rad_s[k])
         }
     }
 
@@ -270,27 +370,61 @@ impl Vehicle {
         }
     }
 
+    /// The hull terms that apply in `medium`.
+    #[inline]
+    pub fn hull_in(&self, medium: Medium) -> &Hull {
+        match medium {
+            Medium::Water => &self.hull,
+            Medium::Air => &self.aerial.hull,
+        }
+    }
+
     /// Every wrench term at state `x` with `inputs`.
     pub fn loads(&self, x: &StateVector, inputs: &Inputs) -> Loads {
         let r_nb = rotation_from_wxyz(quaternion_of(x));
         let nu = nu_of(x);
+        let hull = self.hull_in(inputs.medium);
         let mut loads = Loads {
-            coriolis: -(self.hull.rigid_body().coriolis_wrench(&nu)
-                + self.hull.added_mass().coriolis_wrench(&nu)),
-            damping: -self.hull.damping().wrench(&nu),
-            restoring: -self.hull.restoring().g(&r_nb),
+            coriolis: -(hull.rigid_body().coriolis_wrench(&nu)
+                + hull.added_mass().coriolis_wrench(&nu)),
+            damping: -hull.damping().wrench(&nu),
+            restoring: -hull.restoring().g(&r_nb),
             external: self.external_wrench(&r_nb, inputs),
             ..Loads::default()
         };
         let (v, w) = split(&nu);
-        let rho = self.environment.water_density_kg_m3;
-        for (k, s) in self.surfaces.iter().enumerate() {
-            loads.surfaces[k] = s.wrench(s.clamp(inputs.surfaces_rad[k]), &v, &w, rho);
-        }
-        for (k, t) in self.thrusters.iter().enumerate() {
-            loads.thrusters[k] = t.wrench(self.thruster_voltage(k, x, inputs));
+        match inputs.medium {
+            Medium::Water => {
+                let rho = self.environment.water_density_kg_m3;
+                for (k, s) in self.surfaces.iter().enumerate() {
+                    loads.surfaces[k] = s.wrench(s.clamp(inputs.surfaces_rad[k]), &v, &w, rho);
+                }
+                for (k, t) in self.thrusters.iter().enumerate() {
+                    loads.thrusters[k] = t.wrench(self.thruster_voltage(k, x, inputs));
+                }
+            }
+            Medium::Air => loads.rotors = self.rotor_wrench(x, inputs, &w),
         }
         loads
+    }
+
+    /// The rotors' wrench in {b}: thrust, drag torque and the gyroscopic torque -ω × Σ h_i.
+    #[inline]
+    fn rotor_wrench(
+        &self,
+        x: &StateVector,
+        inputs: &Inputs,
+        omega_b: &Vector3<f64>,
+    ) -> Vector6<f64> {
+        let mut tau = Vector6::zeros();
+        let mut h = Vector3::zeros();
+        for (k, r) in self.aerial.rotors.iter().enumerate() {
+            let w = self.rotor_speed(k, x, inputs);
+            tau += r.wrench(w);
+            h += r.angular_momentum(w);
+        }
+        let g = -omega_b.cross(&h);
+        tau + Vector6::new(0.0, 0.0, 0.0, g.x, g.y, g.z)
     }
 
     #[inline]
@@ -306,9 +440,12 @@ impl Vehicle {
     /// ```text
     /// ṗ_n = R_nb(q) v_b                     (Fossen 2021, eq. 2.83)
     /// q̇   = T_q(q) ω_b
-    /// ν̇   = M⁻¹ (τ - C(ν)ν - D(ν)ν - g(η))                      paper eq. (1)
-    /// τ   = Σ τ_surface + Σ τ_thruster + τ_ext,b + [R_nbᵀ f_ext,n ; R_nbᵀ m_ext,n]    paper eq. (10)
-    /// V̇_k = (V_cmd,k - V_k) / T_m,k         for each thruster with a motor lag
+    /// ν̇   = M⁻¹ (τ - C(ν)ν - D(ν)ν - g(η))                   paper eq. (1), (11a)
+    /// water: τ = Σ τ_surface + Σ τ_thruster + τ_ext               paper eq. (10)
+    /// air:   τ = Σ τ_rotor - ω × Σ h_rotor + τ_ext, with the aerial M, C, D, g
+    /// V̇_k = (V_cmd,k - V_k) / T_m,k,  ω̇_k = (ω_cmd,k - ω_k) / T_m,k   actuator lags
+    /// ẋ_control = the controller's own derivatives (inputs.control_dot)
+    /// τ_ext = τ_ext,b + [R_nbᵀ f_ext,n ; R_nbᵀ m_ext,n]
     /// ```
     #[inline]
     pub fn derivative(&self, x: &StateVector, inputs: &Inputs) -> StateVector {
@@ -317,24 +454,40 @@ impl Vehicle {
         let nu = nu_of(x);
         let (v_b, omega_b) = split(&nu);
         let mut tau = self.external_wrench(&r_nb, inputs);
-        let rho = self.environment.water_density_kg_m3;
-        for (k, s) in self.surfaces.iter().enumerate() {
-            tau += s.wrench(s.clamp(inputs.surfaces_rad[k]), &v_b, &omega_b, rho);
-        }
         let mut dx = StateVector::zeros();
+        match inputs.medium {
+            Medium::Water => {
+                let rho = self.environment.water_density_kg_m3;
+                for (k, s) in self.surfaces.iter().enumerate() {
+                    tau += s.wrench(s.clamp(inputs.surfaces_rad[k]), &v_b, &omega_b, rho);
+                }
+                for (k, t) in self.thrusters.iter().enumerate() {
+                    tau += t.wrench(self.thruster_voltage(k, x, inputs));
+                }
+            }
+            Medium::Air => tau += self.rotor_wrench(x, inputs, &omega_b),
+        }
+        // Actuator lags run in either medium (a motor spins up whether or not it acts).
         for (k, t) in self.thrusters.iter().enumerate() {
-            tau += t.wrench(self.thruster_voltage(k, x, inputs));
             if t.time_constant_s() > 0.0 {
                 let i = Self::thruster_state_index(k);
                 dx[i] = (t.clamp(inputs.thrusters_v[k]) - x[i]) / t.time_constant_s();
             }
         }
-        let nu_dot = self.hull.acceleration(&r_nb, &nu, &tau);
+        for (k, r) in self.aerial.rotors.iter().enumerate() {
+            if r.time_constant_s() > 0.0 {
+                let i = IDX_ROTOR + k;
+                dx[i] = (r.clamp(inputs.rotors_rad_s[k]) - x[i]) / r.time_constant_s();
+            }
+        }
+        let nu_dot = self.hull_in(inputs.medium).acceleration(&r_nb, &nu, &tau);
         let p_dot = r_nb * v_b;
         let q_dot = quaternion_rate(q) * omega_b;
         dx.fixed_rows_mut::<3>(IDX_POS).copy_from(&p_dot);
         dx.fixed_rows_mut::<4>(IDX_QUAT).copy_from(&q_dot);
         dx.fixed_rows_mut::<6>(IDX_VEL).copy_from(&nu_dot);
+        dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
+            .copy_from_slice(&inputs.control_dot);
         dx
     }
 
@@ -360,17 +513,16 @@ impl Vehicle {
         next
     }
 
-    /// Medium indicator ζ of the paper's eq. (12): 1 in air, 0 in water. The hull-only model
-    /// computes water dynamics everywhere, so this is 0 until a medium rule is configured.
-    #[inline]
-    pub fn zeta(&self, _x: &StateVector) -> f64 {
-        0.0
-    }
-
     /// Kinetic energy of the body and the entrained fluid, ½ νᵀ M ν, J (Fossen 2021, eq. 6.3).
     pub fn kinetic_energy(&self, x: &StateVector) -> f64 {
         let nu = nu_of(x);
         0.5 * nu.dot(&(self.hull.mass_matrix() * nu))
+    }
+
+    /// Kinetic energy in `medium`, ½ νᵀ M ν with that medium's M, J.
+    pub fn kinetic_energy_in(&self, x: &StateVector, medium: Medium) -> f64 {
+        let nu = nu_of(x);
+        0.5 * nu.dot(&(self.hull_in(medium).mass_matrix() * nu))
     }
 }
 

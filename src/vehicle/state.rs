@@ -4,9 +4,19 @@ use crate::math::{Attitude, EulerZyx};
 use nalgebra::{SVector, Vector3, Vector6};
 
 /// Number of auxiliary continuous states (actuator lags, controller memory) after the
-/// rigid-body states. Slot k of the auxiliary block holds thruster k's applied voltage
-/// (k < 4); later slots are reserved for rotor speeds and controller states.
-pub const AUX_DIM: usize = 12;
+/// rigid-body states: slots 0-3 hold the thrusters' applied voltages (when they have a lag),
+/// slots 4-11 the rotor speeds (when they have a lag), slots 12-27 continuous-time controller
+/// states (see [`IDX_CONTROL`]).
+pub const AUX_DIM: usize = 28;
+
+/// Index of the first rotor-speed state.
+pub const IDX_ROTOR: usize = IDX_AUX + 4;
+
+/// Index of the first controller state.
+pub const IDX_CONTROL: usize = IDX_AUX + 12;
+
+/// Number of controller-state slots.
+pub const CONTROL_DIM: usize = 16;
 
 /// Index of the first auxiliary state.
 pub const IDX_AUX: usize = 13;
@@ -17,7 +27,7 @@ pub const STATE_DIM: usize = IDX_AUX + AUX_DIM;
 /// The integrated state as a flat vector, laid out as
 ///
 /// ```text
-/// index  0  1  2 | 3  4  5  6  | 7  8  9 | 10 11 12 | 13 ... 24
+/// index  0  1  2 | 3  4  5  6  | 7  8  9 | 10 11 12 | 13 ... 40
 ///        x  y  z | qw qx qy qz | u  v  w | p  q  r  | auxiliary
 ///        p_n (NED, m) | q_nb | v_b (FRD, m/s) | ω_b (FRD, rad/s) | actuator and controller states
 /// ```

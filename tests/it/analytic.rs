@@ -299,6 +299,7 @@ fn constant_body_force_schedule_reaches_f_over_x_u() {
         duration_s: 40.0,
         input_timing: InputTiming::Held,
         decimation: 10,
+        t0_s: 0.0,
     };
     let mut obs = CompareSurge {
         exact: |t: f64| f / x_u * (1.0 - (-t / tau).exp()),

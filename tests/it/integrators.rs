@@ -175,6 +175,7 @@ fn settings(method: Method, timing: InputTiming, dt_s: f64, duration_s: f64) -> 
         duration_s,
         input_timing: timing,
         decimation: 1,
+        t0_s: 0.0,
     }
 }
 

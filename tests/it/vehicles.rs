@@ -238,6 +238,7 @@ fn run(v: &Vehicle, volts: f64, x0: State, duration_s: f64) -> (Vec<(f64, State)
         duration_s,
         input_timing: acutus::config::InputTiming::Held,
         decimation: 1,
+        t0_s: 0.0,
     };
     let mut keep = Keep(Vec::new(), TrackMetrics::default());
     simulate(v, &settings, &x0.to_vector(), &mut driver, &mut keep).unwrap();
