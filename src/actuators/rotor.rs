@@ -16,9 +16,9 @@ pub enum RotorCurve {
     /// T(ω), Q(ω) from tables over rotor speed (x in rad/s after conversion from rpm).
     Tables {
         /// Thrust table, column 0 in N.
-        thrust: Table,
+        thrust: Box<Table>,
         /// Drag-torque table, column 0 in N·m.
-        torque: Table,
+        torque: Box<Table>,
     },
 }
 

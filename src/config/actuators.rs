@@ -350,8 +350,18 @@ pub(super) fn build_rotors(src: &Source, cfgs: &[RotorConfig]) -> Result<Vec<Rot
                 RotorCurve::Quadratic { k_t: kt, k_q: kq }
             }
             (None, None, Some(t), Some(q)) => RotorCurve::Tables {
-                thrust: Table::from_csv(&src.resolve(t), &speed, &["thrust_n"], c.extrapolation)?,
-                torque: Table::from_csv(&src.resolve(q), &speed, &["torque_n_m"], c.extrapolation)?,
+                thrust: Box::new(Table::from_csv(
+                    &src.resolve(t),
+                    &speed,
+                    &["thrust_n"],
+                    c.extrapolation,
+                )?),
+                torque: Box::new(Table::from_csv(
+                    &src.resolve(q),
+                    &speed,
+                    &["torque_n_m"],
+                    c.extrapolation,
+                )?),
             },
             _ => {
                 return Err(src.invalid(
