@@ -69,6 +69,7 @@
 pub mod actuators;
 pub mod cli;
 pub mod config;
+pub mod control;
 mod error;
 pub mod estimate;
 pub mod fixtures;

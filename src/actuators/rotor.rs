@@ -127,6 +127,28 @@ impl Rotor {
         }
     }
 
+    /// The speed (rad/s, within the limits) at which the rotor gives thrust `t_n`: √(T/k_T) for a
+    /// quadratic rotor, bisection on the (increasing) thrust table otherwise.
+    pub fn speed_for_thrust(&self, t_n: f64) -> f64 {
+        let (lo, hi) = (self.min_speed_rad_s, self.max_speed_rad_s);
+        match &self.curve {
+            RotorCurve::Quadratic { k_t, .. } => (t_n.max(0.0) / k_t).sqrt().clamp(lo, hi),
+            RotorCurve::Tables { thrust, .. } => {
+                let (mut a, mut b) = (lo, hi);
+                // 60 halvings of a range below 1e5 rad/s: below 1e-13 rad/s.
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if thrust.eval(0, m) < t_n {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                0.5 * (a + b)
+            }
+        }
+    }
+
     /// The rotor's wrench about o_b in {b} at speed ω (gyroscopic torque excluded: it depends on
     /// all rotors and the body rate, see [`Rotor::angular_momentum`]).
     #[inline]

@@ -2,6 +2,7 @@
 //! keys), and validation into the runtime types. After validation the physics never checks again.
 
 mod actuators;
+mod autopilot;
 mod error;
 mod matrix;
 mod scenario;
@@ -9,12 +10,13 @@ mod source;
 mod vehicle;
 
 pub use actuators::{ControlSurfaceConfig, RotorConfig, ThrusterConfig};
+pub use autopilot::{AutopilotConfig, CascadeConfig, CommandMixerConfig, DirectConfig, PidConfig};
 pub use error::ConfigError;
 pub use matrix::SquareMatrix;
 pub use scenario::{
-    InitialConfig, InputTiming, Interpolation, OutputConfig, Overrides, PitchConfig, Reversal,
-    ScenarioConfig, ScenarioKind, ScheduleConfig, SignalConfig, TurningCircleConfig, WrenchFrame,
-    WrenchPointConfig, ZigzagConfig,
+    FlightConfig, HoverConfig, InitialConfig, InputTiming, Interpolation, OutputConfig, Overrides,
+    PitchConfig, Reversal, ScenarioConfig, ScenarioKind, ScheduleConfig, SignalConfig,
+    TurningCircleConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
 };
 pub use source::Source;
 pub(crate) use vehicle::positive;

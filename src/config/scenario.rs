@@ -19,6 +19,10 @@ pub enum ScenarioKind {
     TurningCircle,
     /// Pitch manoeuvre: flap schedule at constant thrust (`[pitch]`).
     Pitch,
+    /// Hover at a constant altitude and attitude with the vehicle's autopilot (`[hover]`).
+    Hover,
+    /// Aerial flight: the vehicle's autopilot tracking setpoint schedules (`[flight]`).
+    Flight,
 }
 
 impl ScenarioKind {
@@ -29,6 +33,8 @@ impl ScenarioKind {
             ScenarioKind::Zigzag => "zigzag",
             ScenarioKind::TurningCircle => "turning_circle",
             ScenarioKind::Pitch => "pitch",
+            ScenarioKind::Hover => "hover",
+            ScenarioKind::Flight => "flight",
         }
     }
 }
@@ -85,6 +91,33 @@ pub struct ScenarioConfig {
     pub turning_circle: Option<TurningCircleConfig>,
     /// `[pitch]`, for `kind = "pitch"`.
     pub pitch: Option<PitchConfig>,
+    /// `[hover]`, for `kind = "hover"`.
+    pub hover: Option<HoverConfig>,
+    /// `[flight]`, for `kind = "flight"`.
+    pub flight: Option<FlightConfig>,
+}
+
+/// `[hover]`: hold an altitude (default: the initial one) level, at the initial heading.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoverConfig {
+    /// Altitude setpoint, m, positive up (altitude = -z).
+    pub altitude_m: Option<f64>,
+}
+
+/// `[flight]`: setpoint schedules for the vehicle's autopilot. Absent setpoints hold the initial
+/// altitude, zero roll and pitch, and the initial heading.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlightConfig {
+    /// Altitude setpoint, m, positive up (altitude = -z).
+    pub altitude_m: Option<SignalConfig>,
+    /// Roll setpoint, degrees.
+    pub roll_deg: Option<SignalConfig>,
+    /// Pitch setpoint, degrees.
+    pub pitch_deg: Option<SignalConfig>,
+    /// Yaw setpoint, degrees.
+    pub yaw_deg: Option<SignalConfig>,
 }
 
 fn default_dt() -> f64 {

@@ -69,6 +69,8 @@ pub struct AerialConfig {
     /// Quadratic drag coefficients per axis, SI (default 0).
     #[serde(default)]
     pub drag_quadratic_si: [f64; 6],
+    /// `[aerial.autopilot]`: the flight controller (needed by flight scenarios).
+    pub autopilot: Option<super::autopilot::AutopilotConfig>,
 }
 
 /// `[environment]`: physical constants.
@@ -356,9 +358,14 @@ impl VehicleConfig {
         let thrusters = build_thrusters(src, &self.thruster)?;
         let rotors = build_rotors(src, &self.rotor)?;
         let aerial = self.build_aerial(src, &environment, rotors)?;
+        let autopilot = match &self.aerial.autopilot {
+            Some(a) => Some(super::autopilot::build(src, a, &aerial)?),
+            None => None,
+        };
         Ok(Vehicle::new(name, environment, hull)
             .with_actuators(surfaces, thrusters)
-            .with_aerial(aerial))
+            .with_aerial(aerial)
+            .with_autopilot(autopilot))
     }
 
     fn build_aerial(

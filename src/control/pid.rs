@@ -147,9 +147,9 @@ impl PidTiming {
     /// Checks that a discrete rate is finite and positive.
     pub fn validate(&self) -> Result<(), String> {
         match *self {
-            PidTiming::Discrete { rate_hz } if !(rate_hz.is_finite() && rate_hz > 0.0) => Err(
-                format!("rate_hz must be finite and > 0 Hz, got {rate_hz}"),
-            ),
+            PidTiming::Discrete { rate_hz } if !(rate_hz.is_finite() && rate_hz > 0.0) => {
+                Err(format!("rate_hz must be finite and > 0 Hz, got {rate_hz}"))
+            }
             _ => Ok(()),
         }
     }
@@ -252,7 +252,8 @@ impl Pid {
     fn integration_blocked(&self, i_dot: f64, integral: f64, v: f64) -> bool {
         let (ilo, ihi) = self.gains.integral_limits;
         let (ulo, uhi) = self.gains.output_limits;
-        (i_dot > 0.0 && (integral >= ihi || v > uhi)) || (i_dot < 0.0 && (integral <= ilo || v < ulo))
+        (i_dot > 0.0 && (integral >= ihi || v > uhi))
+            || (i_dot < 0.0 && (integral <= ilo || v < ulo))
     }
 
     /// Time derivative of the state (continuous form):
@@ -424,9 +425,20 @@ mod tests {
         for k in 0..=5000 {
             let t = k as f64 * h;
             // RK4 on ẋ_f = N(Kd − x_f): local error (N h)^5/120 ≈ 3e-16, global ≈ 1e-12 relative.
-            assert_relative_eq!(pid.output(1.0, &s), kd * n * (-n * t).exp(), max_relative = 1e-9);
+            assert_relative_eq!(
+                pid.output(1.0, &s),
+                kd * n * (-n * t).exp(),
+                max_relative = 1e-9
+            );
             let f = |x: f64| {
-                pid.state_derivative(1.0, &PidState { integral: 0.0, filter: x }).filter
+                pid.state_derivative(
+                    1.0,
+                    &PidState {
+                        integral: 0.0,
+                        filter: x,
+                    },
+                )
+                .filter
             };
             let x = s.filter;
             let k1 = f(x);
@@ -444,9 +456,10 @@ mod tests {
         let mut s = pid.initial_state();
         for k in 0..200 {
             let u = pid.update_discrete(1.0, &mut s, dt);
-            // Closed form of the backward-Euler recursion; only rounding separates them.
+            // Closed form of the backward-Euler recursion. u = N(Kd − x)/(1 + NT) cancels as
+            // x → Kd, so rounding is absolute, a few ε·Kd·N (Kd·N = 10): 1e-13 is 1000 ε·Kd·N.
             let expected = kd * n / (1.0 + n * dt).powi(k + 1);
-            assert_relative_eq!(u, expected, max_relative = 1e-12);
+            assert_relative_eq!(u, expected, epsilon = 1e-13);
         }
     }
 
@@ -483,20 +496,28 @@ mod tests {
         }
         assert_eq!(s.integral, 0.25);
         // At the limit the continuous derivative stops pushing outward ...
-        let at_hi = PidState { integral: 0.25, filter: 0.0 };
+        let at_hi = PidState {
+            integral: 0.25,
+            filter: 0.0,
+        };
         assert_eq!(pid.state_derivative(1.0, &at_hi).integral, 0.0);
         // ... but integrates back inward at once.
         assert_eq!(pid.state_derivative(-1.0, &at_hi).integral, -1.0);
         pid.update_discrete(-1.0, &mut s, 0.01);
         assert_relative_eq!(s.integral, 0.24, epsilon = 1e-15); // one step of 0.01
-        let mut over = PidState { integral: 3.0, filter: 0.0 };
+        let mut over = PidState {
+            integral: 3.0,
+            filter: 0.0,
+        };
         pid.clamp_state(&mut over);
         assert_eq!(over.integral, 0.25);
     }
 
     /// First-order plant τ ẏ = −y + sat(u) with the actuator limited to [−1, 1]; a PI asked for
-    /// r = 0.8 saturates at the start. Returns (peak y, integral samples while saturated).
-    fn saturating_run(pid: &Pid, discrete: bool) -> (f64, Vec<f64>) {
+    /// r = 0.8 saturates at the start. Returns the peak y and, for every step that began with the
+    /// unclamped output above the limit and a positive error (Ki·e > 0, deepening the
+    /// saturation), the integral before and after the step.
+    fn saturating_run(pid: &Pid, discrete: bool) -> (f64, Vec<(f64, f64)>) {
         let (tau, r, h) = (1.0, 0.8, 1e-3);
         let mut s = pid.initial_state();
         let mut y = 0.0;
@@ -504,9 +525,8 @@ mod tests {
         let mut while_saturated = Vec::new();
         for _ in 0..20_000 {
             let e = r - y;
-            if pid.unsaturated_output(e, &s) > 1.0 {
-                while_saturated.push(s.integral);
-            }
+            let before = s.integral;
+            let saturated = e > 0.0 && pid.unsaturated_output(e, &s) > 1.0;
             let u = if discrete {
                 pid.update_discrete(e, &mut s, h)
             } else {
@@ -514,6 +534,9 @@ mod tests {
                 s.integral += h * pid.state_derivative(e, &s).integral; // explicit Euler
                 u
             };
+            if saturated {
+                while_saturated.push((before, s.integral));
+            }
             y += h * (-y + u.clamp(-1.0, 1.0)) / tau;
             peak = peak.max(y);
         }
@@ -530,10 +553,13 @@ mod tests {
         for discrete in [false, true] {
             let (peak_aw, held) = saturating_run(&with_aw, discrete);
             let (peak_plain, _) = saturating_run(&without_aw, discrete);
-            // Kp·0.8 = 1.6 > 1 at t = 0, so the loop starts saturated.
+            // Kp·0.8 = 1.6 > 1 at t = 0, so the loop starts saturated and I stays at I(0) = 0.
             assert!(held.len() > 10);
-            // Clamping: no integration at all while saturated, so I stays exactly at I(0) = 0.
-            assert!(held.iter().all(|&i| i == 0.0), "integral moved: {held:?}");
+            assert_eq!(held[0], (0.0, 0.0));
+            // Clamping: no integration at all while saturated, exactly.
+            for (before, after) in &held {
+                assert_eq!(before, after, "discrete: {discrete}");
+            }
             // Overshoot above r = 0.8: windup makes it much larger (measured about 4x here).
             let (os_aw, os_plain) = (peak_aw - 0.8, peak_plain - 0.8);
             assert!(os_aw < 0.5 * os_plain, "{os_aw} vs {os_plain}");
@@ -544,22 +570,65 @@ mod tests {
     fn validation_names_field_and_value() {
         let ok = PidGains::pid(1.0, 1.0, 0.1, 50.0);
         let cases: [(PidGains, &str); 7] = [
-            (PidGains { kp: f64::NAN, ..ok }, "kp must be finite, got NaN"),
-            (PidGains { ki: f64::INFINITY, ..ok }, "ki must be finite, got inf"),
-            (PidGains { filter_n_rad_s: 0.0, ..ok }, "filter_n_rad_s"),
-            (ok.with_output_limits(2.0, 1.0), "output_limits must satisfy lo <= hi, got (2, 1)"),
-            (ok.with_integral_limits(0.0, f64::NAN), "integral_limits must not be NaN"),
-            (ok.with_integral_limits(-1.0, 1.0).with_initial_integral(2.0), "initial_integral"),
-            (PidGains { kd: f64::NEG_INFINITY, ..ok }, "kd must be finite, got -inf"),
+            (
+                PidGains { kp: f64::NAN, ..ok },
+                "kp must be finite, got NaN",
+            ),
+            (
+                PidGains {
+                    ki: f64::INFINITY,
+                    ..ok
+                },
+                "ki must be finite, got inf",
+            ),
+            (
+                PidGains {
+                    filter_n_rad_s: 0.0,
+                    ..ok
+                },
+                "filter_n_rad_s",
+            ),
+            (
+                ok.with_output_limits(2.0, 1.0),
+                "output_limits must satisfy lo <= hi, got (2, 1)",
+            ),
+            (
+                ok.with_integral_limits(0.0, f64::NAN),
+                "integral_limits must not be NaN",
+            ),
+            (
+                ok.with_integral_limits(-1.0, 1.0)
+                    .with_initial_integral(2.0),
+                "initial_integral",
+            ),
+            (
+                PidGains {
+                    kd: f64::NEG_INFINITY,
+                    ..ok
+                },
+                "kd must be finite, got -inf",
+            ),
         ];
         for (g, msg) in cases {
             let err = Pid::new(g).unwrap_err();
             assert!(err.contains(msg), "{err:?} should contain {msg:?}");
         }
         // N is irrelevant without a derivative term.
-        assert!(Pid::new(PidGains { kd: 0.0, filter_n_rad_s: 0.0, ..ok }).is_ok());
+        assert!(
+            Pid::new(PidGains {
+                kd: 0.0,
+                filter_n_rad_s: 0.0,
+                ..ok
+            })
+            .is_ok()
+        );
         assert!(Pid::new(ok.with_output_limits(f64::NEG_INFINITY, f64::INFINITY)).is_ok());
-        assert!(PidTiming::Discrete { rate_hz: 0.0 }.validate().unwrap_err().contains("rate_hz"));
+        assert!(
+            PidTiming::Discrete { rate_hz: 0.0 }
+                .validate()
+                .unwrap_err()
+                .contains("rate_hz")
+        );
         assert_eq!(PidTiming::default(), PidTiming::Discrete { rate_hz: 250.0 });
     }
 }

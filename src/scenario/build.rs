@@ -1,6 +1,7 @@
 //! Validation of scenario files into [`Scenario`]s: common settings, the initial state, and
 //! each kind's cases.
 
+use super::flight::Flight;
 use super::manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
 use super::schedule::{ActuatorSchedule, PiecewiseLinear, Schedule};
 use super::signal::{Breakpoints, Signal};
@@ -185,6 +186,56 @@ pub(super) fn from_config(
                 )),
             }]
         }
+        ScenarioKind::Hover | ScenarioKind::Flight => {
+            let Some(autopilot) = vehicle.autopilot() else {
+                return Err(src.invalid(
+                    "vehicle",
+                    "a vehicle with an [aerial.autopilot] for a flight scenario",
+                    format!("{} has none", vehicle_path.display()),
+                ));
+            };
+            let alt0 = -ini.position_m[2];
+            let deg = 1f64.to_radians();
+            let setpoints = if cfg.kind == ScenarioKind::Hover {
+                let h = cfg.hover.clone().unwrap_or_default();
+                [
+                    Signal::Constant(h.altitude_m.unwrap_or(alt0)),
+                    Signal::Constant(0.0),
+                    Signal::Constant(0.0),
+                    Signal::Constant(euler.yaw),
+                ]
+            } else {
+                let f = cfg.flight.clone().unwrap_or_default();
+                let sig = |c: &Option<SignalConfig>, key: &str, default: f64, k: f64| match c {
+                    Some(c) => ctx.signal(&format!("flight.{key}"), c).map(|s| s.scaled(k)),
+                    None => Ok(Signal::Constant(default)),
+                };
+                [
+                    sig(&f.altitude_m, "altitude_m", alt0, 1.0)?,
+                    sig(&f.roll_deg, "roll_deg", 0.0, deg)?,
+                    sig(&f.pitch_deg, "pitch_deg", 0.0, deg)?,
+                    sig(&f.yaw_deg, "yaw_deg", euler.yaw, deg)?,
+                ]
+            };
+            if let Some(rate) = autopilot.rate_hz()
+                && rate * cfg.dt_s > 1.0 + 1e-9
+            {
+                return Err(src.invalid(
+                    "dt_s",
+                    format!("<= the autopilot's period 1/{rate} Hz = {} s", 1.0 / rate),
+                    cfg.dt_s,
+                ));
+            }
+            vec![Case {
+                name: name.clone(),
+                parameters: json!({}),
+                plan: Plan::Flight(Box::new(Flight::new(
+                    autopilot.clone(),
+                    vehicle.rotors().to_vec(),
+                    setpoints,
+                ))),
+            }]
+        }
         ScenarioKind::TurningCircle => {
             let tc = cfg
                 .turning_circle
@@ -264,6 +315,8 @@ fn check_sections(cfg: &ScenarioConfig, src: &Source) -> Result<(), ConfigError>
             ScenarioKind::TurningCircle,
         ),
         ("pitch", cfg.pitch.is_some(), ScenarioKind::Pitch),
+        ("hover", cfg.hover.is_some(), ScenarioKind::Hover),
+        ("flight", cfg.flight.is_some(), ScenarioKind::Flight),
     ];
     for (key, there, kind) in present {
         if there && kind != cfg.kind {
@@ -276,7 +329,11 @@ fn check_sections(cfg: &ScenarioConfig, src: &Source) -> Result<(), ConfigError>
                 "a [".to_string() + key + "] section",
             ));
         }
-        if !there && kind == cfg.kind && kind != ScenarioKind::Schedule {
+        let optional = matches!(
+            kind,
+            ScenarioKind::Schedule | ScenarioKind::Hover | ScenarioKind::Flight
+        );
+        if !there && kind == cfg.kind && !optional {
             return Err(src.invalid(key, format!("present for kind = \"{key}\""), "missing"));
         }
     }

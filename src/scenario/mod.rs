@@ -2,12 +2,14 @@
 //! manoeuvres and their metrics.
 
 mod build;
+mod flight;
 mod manoeuvre;
 mod metrics;
 mod runner;
 mod schedule;
 mod signal;
 
+pub use flight::{Flight, LOOPS, loop_metrics};
 pub use manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
 pub use metrics::{TrackMetrics, TurnSample, TurnTrack, fit_circle};
 pub use runner::{
@@ -46,6 +48,8 @@ pub enum Plan {
     Zigzag(Zigzag),
     /// Turning circle.
     TurningCircle(TurningCircle),
+    /// Flight with the vehicle's autopilot (kinds `hover` and `flight`).
+    Flight(Box<Flight>),
 }
 
 /// A validated scenario, ready to run.
@@ -182,6 +186,11 @@ impl Scenario {
                 let o = self.drive(&case.name, out_dir, &mut d, &mut track)?;
                 (o, d.track().to_json())
             }
+            Plan::Flight(f) => {
+                let mut d = (**f).clone();
+                let o = self.drive(&case.name, out_dir, &mut d, &mut track)?;
+                (o, d.to_json())
+            }
         };
         let map = metrics.as_object_mut().expect("metrics are a JSON object");
         progress(track.1.pending);
@@ -271,8 +280,8 @@ fn run_error(e: RunError) -> Error {
 }
 
 /// CSV columns after the 14 state columns: each surface's deflection (`<name>_deg`, the
-/// command after limiting) and each thruster's applied voltage and thrust (`<name>_v`,
-/// `<name>_thrust_n`).
+/// command after limiting), each thruster's applied voltage and thrust (`<name>_v`,
+/// `<name>_thrust_n`) and each rotor's speed (`<name>_rpm`).
 pub fn actuator_columns(vehicle: &Vehicle) -> Vec<String> {
     let mut cols: Vec<String> = vehicle
         .surfaces()
@@ -282,6 +291,9 @@ pub fn actuator_columns(vehicle: &Vehicle) -> Vec<String> {
     for t in vehicle.thrusters() {
         cols.push(format!("{}_v", t.name()));
         cols.push(format!("{}_thrust_n", t.name()));
+    }
+    for r in vehicle.rotors() {
+        cols.push(format!("{}_rpm", r.name()));
     }
     cols
 }
@@ -321,6 +333,11 @@ impl Observer for Recorder<'_> {
             let v = self.vehicle.thruster_voltage(k, s.x, s.inputs);
             self.row.push(v + 0.0);
             self.row.push(th.thrust_torque(v).0 + 0.0);
+        }
+        for k in 0..self.vehicle.rotors().len() {
+            self.row.push(
+                self.vehicle.rotor_speed(k, s.x, s.inputs) * 30.0 / std::f64::consts::PI + 0.0,
+            );
         }
         self.row.extend_from_slice(s.extras);
         self.csv.write_row(&self.row)

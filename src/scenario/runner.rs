@@ -101,6 +101,30 @@ pub trait Driver {
     fn extras(&self, _t: f64, _x: &StateVector, _inputs: &Inputs, _out: &mut [f64]) {}
 }
 
+impl<D: Driver + ?Sized> Driver for Box<D> {
+    fn initialize(&mut self, t0: f64, x: &mut StateVector) {
+        (**self).initialize(t0, x)
+    }
+    fn inputs(&self, t: f64, x: &StateVector) -> Inputs {
+        (**self).inputs(t, x)
+    }
+    fn after_step(&mut self, t: f64, x: &StateVector) -> Flow {
+        (**self).after_step(t, x)
+    }
+    fn event(&self, t: f64, x: &StateVector) -> Option<f64> {
+        (**self).event(t, x)
+    }
+    fn on_event(&mut self, t: f64, x: &mut StateVector) -> Flow {
+        (**self).on_event(t, x)
+    }
+    fn extra_columns(&self) -> Vec<String> {
+        (**self).extra_columns()
+    }
+    fn extras(&self, t: f64, x: &StateVector, inputs: &Inputs, out: &mut [f64]) {
+        (**self).extras(t, x, inputs, out)
+    }
+}
+
 /// Width of the time bracket to which events are located, s.
 pub const EVENT_TOLERANCE_S: f64 = 1e-10;
 

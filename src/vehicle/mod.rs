@@ -259,6 +259,7 @@ pub struct Vehicle {
     surfaces: Vec<ControlSurface>,
     thrusters: Vec<Thruster>,
     aerial: Aerial,
+    autopilot: Option<crate::control::Autopilot>,
 }
 
 impl Vehicle {
@@ -280,7 +281,19 @@ impl Vehicle {
             surfaces: Vec::new(),
             thrusters: Vec::new(),
             aerial: Aerial::new(air, Vec::new()),
+            autopilot: None,
         }
+    }
+
+    /// Sets (or removes) the flight controller.
+    pub fn with_autopilot(mut self, autopilot: Option<crate::control::Autopilot>) -> Self {
+        self.autopilot = autopilot;
+        self
+    }
+
+    /// The flight controller, if the vehicle file configures one.
+    pub fn autopilot(&self) -> Option<&crate::control::Autopilot> {
+        self.autopilot.as_ref()
     }
 
     /// Sets the aerial model.

@@ -139,19 +139,15 @@ fn val_icinco2019_saved_run_underwater() {
     assert!((f(m, "max_pitch_deg") - 40.42).abs() <= 0.02, "{m}");
 }
 
-/// The whole underwater trajectory against the saved run, sampled every 0.5 s
-/// (`tests/data/icinco2019-saved-run-underwater.csv`, with its citation).
-#[test]
-fn val_icinco2019_saved_run_trajectory() {
-    use acutus::scenario::{Driver, Observer, Sample, simulate};
-    let sc = Scenario::load(
-        &data("scenarios/icinco2019/saved-run-underwater.toml"),
-        &Overrides::default(),
-    )
-    .unwrap();
+/// Runs a shipped scenario and returns the worst absolute difference in x, z, θ, u, w, q
+/// against a sampled reference trajectory in `tests/data/`, and the number of samples.
+fn worst_against(scenario: &str, fixture: &str) -> ([f64; 6], usize) {
+    use acutus::scenario::{Observer, Sample};
+    let sc = Scenario::load(&data(scenario), &Overrides::default()).unwrap();
     let reference = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data/icinco2019-saved-run-underwater.csv"),
+            .join("tests/data")
+            .join(fixture),
     )
     .unwrap();
     let rows: Vec<Vec<f64>> = reference
@@ -159,7 +155,6 @@ fn val_icinco2019_saved_run_trajectory() {
         .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
-    assert_eq!(rows.len(), 91);
 
     struct Compare<'a> {
         rows: &'a [Vec<f64>],
@@ -189,39 +184,88 @@ fn val_icinco2019_saved_run_trajectory() {
             Ok(())
         }
     }
-    let acutus::scenario::Plan::Schedule(driver) = &sc.cases[0].plan else {
-        panic!("schedule scenario")
-    };
-    let mut driver = driver.clone();
-    let _ = driver.extra_columns();
     let mut cmp = Compare {
         rows: &rows,
         next: 0,
         worst: [0.0; 6],
     };
-    simulate(
-        &sc.vehicle,
-        &sc.settings,
-        &sc.initial.to_vector(),
-        &mut driver,
-        &mut cmp,
-    )
-    .unwrap();
+    let x0 = sc.initial.to_vector();
+    match &sc.cases[0].plan {
+        acutus::scenario::Plan::Schedule(d) => {
+            acutus::scenario::simulate(&sc.vehicle, &sc.settings, &x0, &mut d.clone(), &mut cmp)
+                .unwrap();
+        }
+        acutus::scenario::Plan::Flight(d) => {
+            acutus::scenario::simulate(&sc.vehicle, &sc.settings, &x0, &mut d.clone(), &mut cmp)
+                .unwrap();
+        }
+        _ => panic!("a schedule or flight scenario"),
+    }
     assert_eq!(cmp.next, rows.len(), "every reference sample compared");
+    (cmp.worst, rows.len())
+}
+
+const COLUMNS: [&str; 6] = ["x_m", "z_m", "theta_rad", "u_m_s", "w_m_s", "q_rad_s"];
+
+/// The whole underwater trajectory against the saved run, sampled every 0.5 s
+/// (`tests/data/icinco2019-saved-run-underwater.csv`, with its citation).
+#[test]
+fn val_icinco2019_saved_run_trajectory() {
+    let (worst, n) = worst_against(
+        "scenarios/icinco2019/saved-run-underwater.toml",
+        "icinco2019-saved-run-underwater.csv",
+    );
+    assert_eq!(n, 91);
     // The re-implementation follows the published model to solver rounding: about 2e-10 m in
     // position on this machine (the attitude is integrated as a quaternion, the published
     // model integrates Euler angles: a difference of order h^4 per step). 1e-6 in each unit
     // leaves room for other platforms' floating point.
-    for (k, name) in ["x_m", "z_m", "theta_rad", "u_m_s", "w_m_s", "q_rad_s"]
-        .iter()
-        .enumerate()
-    {
+    for (k, name) in COLUMNS.iter().enumerate() {
+        assert!(worst[k] < 1e-6, "{name}: worst difference {:e}", worst[k]);
+    }
+}
+
+/// The aerial phase: from the saved run's restart at t = 50.01 s (η = [x, 0, 0, 0, 0, 0],
+/// ν = 0) to t = 70 s with the published rotors, drag, throttle curve, mixer and continuous
+/// PIDs. The reference: x = 132.623 m, z = -19.836 m, θ = -2.29°, u = 5.634 m/s at 70 s.
+#[test]
+fn val_icinco2019_aerial() {
+    let sc = Scenario::load(
+        &data("scenarios/icinco2019/saved-run-aerial.toml"),
+        &Overrides::default(),
+    )
+    .unwrap();
+    let r = sc.simulate_all().remove(0).unwrap();
+    assert!((r.outcome.t_s - 70.0).abs() < 1e-9);
+    let s = acutus::vehicle::State::from_vector(&r.outcome.state);
+    // The bound: 0.5 % of each figure (the agreement reached is ~1e-7 relative).
+    let close = |got: f64, want: f64| (got - want).abs() <= 0.005 * want.abs();
+    assert!(close(s.p_n_m.x, 132.623), "x = {}", s.p_n_m.x);
+    assert!(close(s.p_n_m.z, -19.836), "z = {}", s.p_n_m.z);
+    assert!(
+        close(s.euler().pitch.to_degrees(), -2.29),
+        "θ = {}°",
+        s.euler().pitch.to_degrees()
+    );
+    assert!(close(s.v_b_m_s.x, 5.634), "u = {}", s.v_b_m_s.x);
+    assert!(close(s.v_b_m_s.z, -0.208), "w = {}", s.v_b_m_s.z);
+    // And the whole trajectory, every 0.5 s, against the saved run: 2e-5 m in x after 20 s of
+    // flight (1.5e-7 relative), the residual of integrating a quaternion instead of the
+    // published Euler angles through the controller's fast derivative filter.
+    let (worst, n) = worst_against(
+        "scenarios/icinco2019/saved-run-aerial.toml",
+        "icinco2019-saved-run-aerial.csv",
+    );
+    assert_eq!(n, 40);
+    let bounds = [1e-4, 1e-5, 1e-7, 1e-5, 1e-5, 1e-6];
+    for (k, name) in COLUMNS.iter().enumerate() {
         assert!(
-            cmp.worst[k] < 1e-6,
+            worst[k] < bounds[k],
             "{name}: worst difference {:e}",
-            cmp.worst[k]
+            worst[k]
         );
     }
+    eprintln!("aerial phase, worst differences against the saved run: {worst:?}");
 }
 
 /// The interpolated zigzag reversal is located inside the step, so it does not depend on dt;
