@@ -63,7 +63,7 @@ pub struct Measurement {
 /// ```
 /// The angle loops command body rates directly from Euler-angle errors, the small-angle
 /// simplification of commercial autopilots' angle mode (Euler rates equal body rates near
-/// level flight, Fossen 2021 eq. 2.41 with φ, θ ≈ 0); Bouabdallah et al. (2004) use the same
+/// level flight: [`crate::math::t_euler`] ≈ I for φ, θ ≈ 0, Fossen 2021 eq. 2.41); Bouabdallah et al. (2004) use the same
 /// decoupled structure. The output [F, L, M, N] goes to a mixer ([`super::Allocation`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cascade {
@@ -579,6 +579,64 @@ mod tests {
         assert!(e1000 < e250 / 2.5, "{e250} vs {e1000}");
         // At 250 Hz the two differ by under 1 % of the steps (1 m, 0.15 rad, 0.5 rad).
         assert!(e250 < 3e-3, "{e250}");
+    }
+
+    #[test]
+    fn continuous_form_wires_each_loop_to_its_error() {
+        let c = cascade(PidTiming::Continuous);
+        let sp = Setpoints {
+            altitude_m: 12.0,
+            roll_rad: 0.08,
+            pitch_rad: -0.1,
+            yaw_rad: 0.75,
+        };
+        let m = Measurement {
+            altitude_m: 11.5,
+            climb_rate_m_s: 0.3,
+            euler: EulerZyx {
+                roll: 0.05,
+                pitch: 0.02,
+                yaw: 0.7,
+            },
+            omega_b_rad_s: Vector3::new(0.1, -0.2, 0.3),
+        };
+        // Distinct states in every slot, so that a swapped slot changes the result.
+        let states: [PidState; 8] = std::array::from_fn(|k| PidState {
+            integral: 0.01 * (k as f64 + 1.0),
+            filter: -1e-4 * (k as f64 + 1.0),
+        });
+        let p = |k: usize| c.pid(k);
+        let e_h = 0.5;
+        let e_climb = p(Cascade::IDX_ALTITUDE).output(e_h, &states[0]) - 0.3;
+        let e_angle = [0.03, -0.12, 0.05];
+        let mut errors = [
+            e_h, e_climb, e_angle[0], e_angle[1], e_angle[2], 0.0, 0.0, 0.0,
+        ];
+        for a in 0..3 {
+            let rate_ref = p(Cascade::IDX_ROLL + a).output(e_angle[a], &states[2 + a]);
+            errors[Cascade::IDX_P + a] = rate_ref - m.omega_b_rad_s[a];
+        }
+        let mut d = [PidState::default(); 8];
+        c.continuous_derivatives(&sp, &m, &states, &mut d);
+        let u = c.continuous_output(&sp, &m, &states);
+        for k in 0..8 {
+            let expected = p(k).state_derivative(errors[k], &states[k]);
+            // No loop saturated here, so every slot integrates and a wrong slot would show.
+            assert!(
+                expected.integral != 0.0,
+                "loop {k} is saturated: pick other values"
+            );
+            // Same operations up to the rounding of the angle differences (1e-16 rad).
+            assert_relative_eq!(d[k].integral, expected.integral, epsilon = 1e-12);
+            assert_relative_eq!(d[k].filter, expected.filter, epsilon = 1e-12);
+        }
+        let ff = MASS_KG * G_M_S2 / (0.05f64.cos() * 0.02f64.cos());
+        let df = p(Cascade::IDX_CLIMB_RATE).output(e_climb, &states[1]);
+        assert_relative_eq!(u[0], ff + df, epsilon = 1e-12);
+        for a in 0..3 {
+            let tau = p(Cascade::IDX_P + a).output(errors[5 + a], &states[5 + a]);
+            assert_relative_eq!(u[1 + a], tau, epsilon = 1e-12);
+        }
     }
 
     #[test]

@@ -607,6 +607,26 @@ mod tests {
     }
 
     #[test]
+    fn yaw_that_relieves_the_saturated_rotor_keeps_the_collective() {
+        let alloc = Allocation::new(&x_quad()).unwrap();
+        let mut t = [0.0; 4];
+        // Roll and pitch of 0.6 N per rotor each: FL = 9 + 1.2 > 10 without yaw, FR = BL = 9.
+        // A positive yaw (FR, BL up, FL, BR down by d) fits for d in [0.2, 1.0] N, i.e. 16 % to
+        // 80 % of the 1.25 N the command asks. The largest, 80 %, is kept at F = 36 N: moving
+        // the collective is not needed (it would allow 96 % yaw at F = 35.2 N instead).
+        let (l, m) = (0.6 * 4.0 * A_M, 0.6 * 4.0 * A_M);
+        let sat = alloc.allocate([36.0, l, m, 0.1], &mut t);
+        assert_eq!(sat.collective_shift_n, 0.0);
+        assert_eq!(sat.attitude_scaled, 1.0);
+        assert_relative_eq!(sat.yaw_scaled, 0.8, epsilon = 1e-10); // slack / 1.25 N
+        let w = alloc.wrench(&t);
+        assert_relative_eq!(w[0], 36.0, epsilon = 1e-12); // rounding of B·B⁺
+        assert_relative_eq!(w[1], l, epsilon = 1e-12);
+        assert_relative_eq!(w[2], m, epsilon = 1e-12);
+        assert_relative_eq!(t[FR], MAX_N, epsilon = 1e-10);
+    }
+
+    #[test]
     fn too_much_thrust_keeps_roll_pitch_and_cuts_collective() {
         let alloc = Allocation::new(&x_quad()).unwrap();
         let mut t = [0.0; 4];

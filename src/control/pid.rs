@@ -473,6 +473,11 @@ mod tests {
         assert_eq!(pid.output(0.0, &s), 4.5);
         let mut sd = s;
         assert_eq!(pid.update_discrete(0.0, &mut sd, 0.004), 4.5);
+        // Forward integration: the first tick's output holds I_0, the tick then adds T·Ki·e.
+        let pi = Pid::new(PidGains::pi(1.0, 2.0).with_initial_integral(4.5)).unwrap();
+        let mut s = pi.initial_state();
+        assert_eq!(pi.update_discrete(1.0, &mut s, 0.004), 5.5);
+        assert_relative_eq!(s.integral, 4.5 + 0.004 * 2.0, epsilon = 1e-15); // one rounding
     }
 
     #[test]
@@ -560,7 +565,8 @@ mod tests {
             for (before, after) in &held {
                 assert_eq!(before, after, "discrete: {discrete}");
             }
-            // Overshoot above r = 0.8: windup makes it much larger (measured about 4x here).
+            // Overshoot above r = 0.8: windup makes it much larger (measured 8x here: 0.17 vs
+            // 0.021), so half is a wide margin.
             let (os_aw, os_plain) = (peak_aw - 0.8, peak_plain - 0.8);
             assert!(os_aw < 0.5 * os_plain, "{os_aw} vs {os_plain}");
         }

@@ -5,7 +5,7 @@ use super::runner::{Driver, Flow};
 use super::signal::Signal;
 use crate::actuators::Rotor;
 use crate::control::{Autopilot, AutopilotMemory, Setpoints, measure};
-use crate::vehicle::{Inputs, Medium, StateVector};
+use crate::vehicle::{IDX_ROTOR, Inputs, Medium, StateVector};
 use serde_json::{Value, json};
 
 /// The loops whose responses are analysed, in setpoint order.
@@ -160,9 +160,17 @@ pub fn loop_metrics(s: &[(f64, f64, f64)], unit: &str) -> Value {
 }
 
 impl Driver for Flight {
+    /// Sets the controller's states and starts the rotors at their first commanded speeds
+    /// (a flight starts in the air, rotors turning), then records the first sample.
     fn initialize(&mut self, t0: f64, x: &mut StateVector) {
         let sp = self.setpoints_at(t0);
         self.memory = Some(self.autopilot.initialize(t0, &sp, &self.rotors, x));
+        let u = self.inputs(t0, x);
+        for (k, r) in self.rotors.iter().enumerate() {
+            if r.time_constant_s() > 0.0 {
+                x[IDX_ROTOR + k] = r.clamp(u.rotors_rad_s[k]);
+            }
+        }
         self.record(t0, x);
     }
 

@@ -2,6 +2,7 @@
 //! analytic reference problems, structural invariants (proptest), integrator convergence and
 //! call counts, and the command-line interface.
 
+mod aerial;
 mod analytic;
 mod cli;
 mod integrators;
