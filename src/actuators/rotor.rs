@@ -201,8 +201,9 @@ mod tests {
 
     #[test]
     fn drag_torque_opposes_the_spin() {
-        // Spinning right-handed about -z (counter-clockwise seen from below, clockwise from
-        // above): the air's drag torque on the rotor, and so on the body, is about +z.
+        // Spinning right-handed about -z (counter-clockwise seen from above): the air's drag
+        // on the rotor is a torque about +z, opposing the spin, and the motor passes it to the
+        // body.
         let q = 1.3e-6 * 160_000.0;
         assert_relative_eq!(rotor(0.0, 0.0, 1.0).wrench(400.0)[5], q, epsilon = 1e-15);
         assert_relative_eq!(rotor(0.0, 0.0, -1.0).wrench(400.0)[5], -q, epsilon = 1e-15);

@@ -14,15 +14,16 @@ pub use autopilot::{AutopilotConfig, CascadeConfig, CommandMixerConfig, DirectCo
 pub use error::ConfigError;
 pub use matrix::SquareMatrix;
 pub use scenario::{
-    FlightConfig, HoverConfig, InitialConfig, InputTiming, Interpolation, OutputConfig, Overrides,
-    PitchConfig, Reversal, ScenarioConfig, ScenarioKind, ScheduleConfig, SignalConfig,
-    TurningCircleConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
+    ArmsConfig, FlightConfig, HoverConfig, InitialConfig, InputTiming, Interpolation, OutputConfig,
+    Overrides, PhaseConfig, PhaseKindConfig, PitchConfig, Reversal, ScenarioConfig, ScenarioKind,
+    ScheduleConfig, SignalConfig, TurningCircleConfig, UntilConfig, WrenchFrame, WrenchPointConfig,
+    ZigzagConfig,
 };
 pub use source::Source;
 pub(crate) use vehicle::positive;
 pub use vehicle::{
     AddedMassConfig, AerialConfig, DampingConfig, EnvironmentConfig, RestoringConfig,
-    RigidBodyConfig, VehicleConfig, load_vehicle,
+    RigidBodyConfig, SurfaceBehaviour, TransitionConfig, VehicleConfig, load_vehicle,
 };
 
 /// Whether `name` can be used as a file name and a CSV column stem: non-empty, ASCII letters,

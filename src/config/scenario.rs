@@ -23,6 +23,8 @@ pub enum ScenarioKind {
     Hover,
     /// Aerial flight: the vehicle's autopilot tracking setpoint schedules (`[flight]`).
     Flight,
+    /// Phases underwater, at the surface and in flight (`[[phase]]`).
+    Transition,
 }
 
 impl ScenarioKind {
@@ -35,6 +37,7 @@ impl ScenarioKind {
             ScenarioKind::Pitch => "pitch",
             ScenarioKind::Hover => "hover",
             ScenarioKind::Flight => "flight",
+            ScenarioKind::Transition => "transition",
         }
     }
 }
@@ -95,6 +98,89 @@ pub struct ScenarioConfig {
     pub hover: Option<HoverConfig>,
     /// `[flight]`, for `kind = "flight"`.
     pub flight: Option<FlightConfig>,
+    /// `[[phase]]`, for `kind = "transition"`.
+    #[serde(default)]
+    pub phase: Vec<PhaseConfig>,
+}
+
+/// The kind of a transition phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseKindConfig {
+    /// Water dynamics with thruster and surface schedules.
+    Underwater,
+    /// At the surface while the arms move.
+    Surface,
+    /// Air dynamics with the autopilot.
+    Flight,
+}
+
+/// When a phase ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UntilConfig {
+    /// The upward crossing of z = 0, located inside the step.
+    Surface,
+    /// The downward crossing of z = 0, located inside the step.
+    Water,
+    /// `until_time_s`.
+    Time,
+    /// The end of the arm motion.
+    Arms,
+    /// The end of the run (last phase only).
+    End,
+}
+
+/// Extend or retract.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ArmsConfig {
+    /// Unfold the arms.
+    Extend,
+    /// Fold the arms.
+    Retract,
+}
+
+/// One `[[phase]]` of a transition scenario. Keys belong to one kind each; see
+/// `docs/scenario.md`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseConfig {
+    /// Name in the event log (default: the kind and the index).
+    pub name: Option<String>,
+    /// `underwater`, `surface` or `flight`.
+    pub kind: PhaseKindConfig,
+    /// When the phase ends (defaults: underwater `surface`, surface `arms`, flight `end`).
+    pub until: Option<UntilConfig>,
+    /// The end time for `until = "time"`, s.
+    pub until_time_s: Option<f64>,
+    /// Underwater: surface deflections, degrees, by surface name or kind.
+    #[serde(default)]
+    pub surface_deg: BTreeMap<String, SignalConfig>,
+    /// Underwater: thruster commands, V, by thruster name or `all`.
+    #[serde(default)]
+    pub thruster_v: BTreeMap<String, SignalConfig>,
+    /// Underwater: thruster commands as fractions of `max_command_v`.
+    #[serde(default)]
+    pub thruster_fraction: BTreeMap<String, SignalConfig>,
+    /// Surface: `extend` or `retract` (default: extend after an underwater phase, else retract).
+    pub arms: Option<ArmsConfig>,
+    /// Surface: `hold` or `float` (default: the vehicle's `[transition] surface`).
+    pub behaviour: Option<crate::config::SurfaceBehaviour>,
+    /// Surface, on leaving: roll and pitch set to 0 (default false).
+    #[serde(default)]
+    pub level_on_exit: bool,
+    /// Surface, on leaving: z set to 0 (default false).
+    #[serde(default)]
+    pub surface_on_exit: bool,
+    /// Flight: altitude setpoint, m, positive up.
+    pub altitude_m: Option<SignalConfig>,
+    /// Flight: roll setpoint, degrees.
+    pub roll_deg: Option<SignalConfig>,
+    /// Flight: pitch setpoint, degrees.
+    pub pitch_deg: Option<SignalConfig>,
+    /// Flight: yaw setpoint, degrees.
+    pub yaw_deg: Option<SignalConfig>,
 }
 
 /// `[hover]`: hold an altitude (default: the initial one) level, at the initial heading.

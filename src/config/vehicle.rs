@@ -46,6 +46,61 @@ pub struct VehicleConfig {
     /// `[aerial]`: the vehicle in air (default: the same rigid body, weight only, no drag).
     #[serde(default)]
     pub aerial: AerialConfig,
+    /// `[transition]`: the arms and the behaviour at the surface.
+    #[serde(default)]
+    pub transition: TransitionConfig,
+}
+
+/// What happens at the surface while the arms move.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceBehaviour {
+    /// The published model's behaviour: position kept, velocities zero, attitude kept.
+    #[default]
+    Hold,
+    /// The physics continues (the medium by the switch rule).
+    Float,
+}
+
+/// `[transition]`: arm motion times (paper §4: 2.5 s water to air, 2 s air to water), the
+/// surface behaviour and the minimum dwell of the medium switch.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransitionConfig {
+    /// Time to extend the arms, s (default 2.5).
+    #[serde(default = "extend")]
+    pub extend_s: f64,
+    /// Time to retract the arms, s (default 2.0).
+    #[serde(default = "retract")]
+    pub retract_s: f64,
+    /// `hold` (default) or `float`.
+    #[serde(default)]
+    pub surface: SurfaceBehaviour,
+    /// After a change of medium, the switch rule keeps the new medium at least this long, s
+    /// (default 0.1): a vehicle bobbing at z ≈ 0 does not chatter between media.
+    #[serde(default = "dwell")]
+    pub min_dwell_s: f64,
+}
+
+fn extend() -> f64 {
+    2.5
+}
+fn retract() -> f64 {
+    2.0
+}
+fn dwell() -> f64 {
+    0.1
+}
+
+impl Default for TransitionConfig {
+    fn default() -> Self {
+        Self {
+            extend_s: extend(),
+            retract_s: retract(),
+            surface: SurfaceBehaviour::Hold,
+            min_dwell_s: dwell(),
+        }
+    }
 }
 
 /// `[aerial]`: the rigid body in air (paper eq. 11a) where it differs from `[rigid_body]`
@@ -61,7 +116,8 @@ pub struct AerialConfig {
     pub inertia_kg_m2: Option<SquareMatrix<3>>,
     /// Include C_RB(ν)ν in air (default `rigid_body.coriolis`).
     pub coriolis: Option<bool>,
-    /// Weight in air, N (default: the aerial mass times g).
+    /// Weight in air, N (default: the aerial mass times g when `mass_kg` is given here, else
+    /// the underwater weight `restoring.weight_n`).
     pub weight_n: Option<f64>,
     /// Linear drag coefficients per axis [X_u, Y_v, Z_w, K_p, M_q, N_r], SI (default 0).
     #[serde(default)]
@@ -362,10 +418,21 @@ impl VehicleConfig {
             Some(a) => Some(super::autopilot::build(src, a, &aerial)?),
             None => None,
         };
+        let t = self.transition;
+        for (key, v) in [
+            ("transition.extend_s", t.extend_s),
+            ("transition.retract_s", t.retract_s),
+            ("transition.min_dwell_s", t.min_dwell_s),
+        ] {
+            if v < 0.0 {
+                return Err(src.invalid(key, ">= 0", v));
+            }
+        }
         Ok(Vehicle::new(name, environment, hull)
             .with_actuators(surfaces, thrusters)
             .with_aerial(aerial)
-            .with_autopilot(autopilot))
+            .with_autopilot(autopilot)
+            .with_transition(t))
     }
 
     fn build_aerial(
@@ -389,7 +456,15 @@ impl VehicleConfig {
             ));
         }
         let r_g = Vector3::from(a.cg_m.unwrap_or(rb.cg_m));
-        let weight = a.weight_n.unwrap_or(mass * env.gravity_m_s2);
+        // In air the weight is the underwater one unless the aerial mass is given separately.
+        let water_weight = self
+            .restoring
+            .weight_n
+            .unwrap_or(rb.mass_kg * env.gravity_m_s2);
+        let weight = a.weight_n.unwrap_or(match a.mass_kg {
+            Some(m) => m * env.gravity_m_s2,
+            None => water_weight,
+        });
         positive(src, "aerial.weight_n", weight)?;
         for (k, v) in a
             .drag_linear_si

@@ -209,11 +209,18 @@ impl Autopilot {
         let PidTiming::Discrete { rate_hz } = self.timing() else {
             return;
         };
+        let m = measure(x);
+        if let Autopilot::Cascade(c) = self {
+            // The cascade keeps its own tick clock (t = k/rate) and holds between ticks.
+            let cascade = mem.cascade.as_mut().expect("set for a cascade");
+            let cmd = cascade.update(t, sp, &m);
+            c.rotors(cmd, rotors, &mut mem.held_rad_s);
+            return;
+        }
         if t + 1e-9 < mem.next_tick_s {
             return;
         }
         let dt = 1.0 / rate_hz;
-        let m = measure(x);
         match self {
             Autopilot::Direct(d) => {
                 let e = d.errors(sp, &m);
@@ -225,11 +232,7 @@ impl Autopilot {
                 }
                 d.rotors(out, rotors.len(), &mut mem.held_rad_s);
             }
-            Autopilot::Cascade(c) => {
-                let cascade = mem.cascade.as_mut().expect("set for a cascade");
-                let cmd = cascade.update(t, sp, &m);
-                c.rotors(cmd, rotors, &mut mem.held_rad_s);
-            }
+            Autopilot::Cascade(_) => unreachable!("handled above"),
         }
         mem.next_tick_s += dt;
     }

@@ -63,8 +63,9 @@ pub struct Measurement {
 /// ```
 /// The angle loops command body rates directly from Euler-angle errors, the small-angle
 /// simplification of commercial autopilots' angle mode (Euler rates equal body rates near
-/// level flight: [`crate::math::t_euler`] ≈ I for φ, θ ≈ 0, Fossen 2021 eq. 2.41); Bouabdallah et al. (2004) use the same
-/// decoupled structure. The output [F, L, M, N] goes to a mixer ([`super::Allocation`]).
+/// level flight: [`crate::math::t_euler`] ≈ I for φ, θ ≈ 0, Fossen 2021 eq. 2.41);
+/// Bouabdallah et al. (2004) use the same decoupled structure. The output [F, L, M, N] goes
+/// to a mixer ([`super::Allocation`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cascade {
     pids: [Pid; 8],

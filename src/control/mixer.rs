@@ -15,7 +15,7 @@ use nalgebra::{DMatrix, Vector3};
 /// Fewest rotors an [`Allocation`] accepts (four wrench components need four rotors).
 pub const MIN_ROTORS: usize = 4;
 /// Most rotors an [`Allocation`] accepts (fixed-size storage: no allocation per tick).
-pub const MAX_ROTORS: usize = 8;
+pub use crate::actuators::MAX_ROTORS;
 
 /// Where a rotor sits and how it pushes, in the body frame {b} (FRD).
 #[derive(Debug, Clone, Copy, PartialEq)]

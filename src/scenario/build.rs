@@ -159,12 +159,13 @@ pub(super) fn from_config(
             let mask = ctx.surfaces("zigzag.surface", z.surface.as_deref().unwrap_or("rudder"))?;
             // Default window: after the first 20 s (the start-up transient), or the whole run
             // when it is shorter.
-            let t0 = if cfg.duration_s > 20.0 { 20.0 } else { 0.0 };
-            let window = z.metrics_window_s.unwrap_or([t0, cfg.duration_s]);
-            if !(window[0] >= 0.0 && window[0] < window[1]) {
+            let skip = if cfg.duration_s > 20.0 { 20.0 } else { 0.0 };
+            let (start, end) = (cfg.start_time_s, cfg.start_time_s + cfg.duration_s);
+            let window = z.metrics_window_s.unwrap_or([start + skip, end]);
+            if !(window[0] >= start && window[0] < window[1]) {
                 return Err(src.invalid(
                     "zigzag.metrics_window_s",
-                    "[t0, t1] with 0 <= t0 < t1",
+                    "[t0, t1] with start_time_s <= t0 < t1",
                     format!("{window:?}"),
                 ));
             }
@@ -236,6 +237,14 @@ pub(super) fn from_config(
                 ))),
             }]
         }
+        ScenarioKind::Transition => {
+            let transition = transition_phases(cfg, src, &ctx, &vehicle, euler.yaw)?;
+            vec![Case {
+                name: name.clone(),
+                parameters: json!({ "phases": cfg.phase.len() }),
+                plan: Plan::Transition(Box::new(transition)),
+            }]
+        }
         ScenarioKind::TurningCircle => {
             let tc = cfg
                 .turning_circle
@@ -298,6 +307,164 @@ pub(super) fn from_config(
     })
 }
 
+/// The phases of a transition scenario.
+fn transition_phases(
+    cfg: &ScenarioConfig,
+    src: &Source,
+    ctx: &Ctx<'_>,
+    vehicle: &Vehicle,
+    yaw0: f64,
+) -> Result<super::Transition, ConfigError> {
+    use super::{ArmMotion, Phase, PhaseKind, Until};
+    use crate::config::{ArmsConfig, PhaseKindConfig, UntilConfig};
+    let n = cfg.phase.len();
+    let mut phases = Vec::with_capacity(n);
+    let mut prev: Option<PhaseKindConfig> = None;
+    for (i, p) in cfg.phase.iter().enumerate() {
+        let key = |k: &str| format!("phase[{i}].{k}");
+        let kind_name = match p.kind {
+            PhaseKindConfig::Underwater => "underwater",
+            PhaseKindConfig::Surface => "surface",
+            PhaseKindConfig::Flight => "flight",
+        };
+        // Keys of other kinds are mistakes: name the first one found.
+        let foreign: &[(&str, bool)] = match p.kind {
+            PhaseKindConfig::Underwater => &[
+                ("arms", p.arms.is_some()),
+                ("behaviour", p.behaviour.is_some()),
+                ("altitude_m", p.altitude_m.is_some()),
+                ("pitch_deg", p.pitch_deg.is_some()),
+            ],
+            PhaseKindConfig::Surface => &[
+                ("thruster_v", !p.thruster_v.is_empty()),
+                ("surface_deg", !p.surface_deg.is_empty()),
+                ("altitude_m", p.altitude_m.is_some()),
+                ("pitch_deg", p.pitch_deg.is_some()),
+            ],
+            PhaseKindConfig::Flight => &[
+                ("thruster_v", !p.thruster_v.is_empty()),
+                ("surface_deg", !p.surface_deg.is_empty()),
+                ("arms", p.arms.is_some()),
+                ("behaviour", p.behaviour.is_some()),
+            ],
+        };
+        if let Some((k, _)) = foreign.iter().find(|(_, there)| *there) {
+            return Err(src.invalid(&key(k), format!("absent in a {kind_name} phase"), "given"));
+        }
+        let until_cfg = p.until.unwrap_or(match p.kind {
+            PhaseKindConfig::Underwater => UntilConfig::Surface,
+            PhaseKindConfig::Surface => UntilConfig::Arms,
+            PhaseKindConfig::Flight => UntilConfig::End,
+        });
+        let until = match until_cfg {
+            UntilConfig::Surface => Until::Surface,
+            UntilConfig::Water => Until::Water,
+            UntilConfig::Arms => {
+                if p.kind != PhaseKindConfig::Surface {
+                    return Err(src.invalid(
+                        &key("until"),
+                        "`arms` only in a surface phase",
+                        "arms",
+                    ));
+                }
+                Until::Arms
+            }
+            UntilConfig::End => {
+                if i + 1 != n {
+                    return Err(src.invalid(&key("until"), "`end` only in the last phase", "end"));
+                }
+                Until::End
+            }
+            UntilConfig::Time => match p.until_time_s {
+                Some(t) if t > cfg.start_time_s => Until::Time(t),
+                Some(t) => {
+                    return Err(src.invalid(
+                        &key("until_time_s"),
+                        format!("> start_time_s ({} s)", cfg.start_time_s),
+                        t,
+                    ));
+                }
+                None => {
+                    return Err(src.invalid(
+                        &key("until_time_s"),
+                        "given with until = \"time\"",
+                        "missing",
+                    ));
+                }
+            },
+        };
+        let name = p.name.clone().unwrap_or_else(|| format!("{kind_name}-{i}"));
+        let kind = match p.kind {
+            PhaseKindConfig::Underwater => {
+                let mut act = ActuatorSchedule::default();
+                ctx.surface_signals(&mut act, &key("surface_deg"), &p.surface_deg)?;
+                ctx.thruster_signals(
+                    &mut act,
+                    &format!("phase[{i}]"),
+                    &p.thruster_v,
+                    &p.thruster_fraction,
+                )?;
+                PhaseKind::Underwater(Box::new(act))
+            }
+            PhaseKindConfig::Surface => {
+                let arms = match p.arms {
+                    Some(ArmsConfig::Extend) => ArmMotion::Extend,
+                    Some(ArmsConfig::Retract) => ArmMotion::Retract,
+                    None if prev == Some(PhaseKindConfig::Flight) => ArmMotion::Retract,
+                    None => ArmMotion::Extend,
+                };
+                PhaseKind::Surface {
+                    arms,
+                    behaviour: p.behaviour.unwrap_or(vehicle.transition().surface),
+                    level_on_exit: p.level_on_exit,
+                    surface_on_exit: p.surface_on_exit,
+                }
+            }
+            PhaseKindConfig::Flight => {
+                let Some(autopilot) = vehicle.autopilot() else {
+                    return Err(src.invalid(
+                        &key("kind"),
+                        "a flight phase with a vehicle that has an [aerial.autopilot]",
+                        "flight",
+                    ));
+                };
+                if prev == Some(PhaseKindConfig::Underwater) {
+                    return Err(src.invalid(
+                        &key("kind"),
+                        "after a surface phase that extends the arms (not straight after underwater)",
+                        "flight",
+                    ));
+                }
+                let deg = 1f64.to_radians();
+                let sig = |c: &Option<SignalConfig>, k: &str, default: f64, scale: f64| match c {
+                    Some(c) => ctx.signal(&key(k), c).map(|s| s.scaled(scale)),
+                    None => Ok(Signal::Constant(default)),
+                };
+                let setpoints = [
+                    sig(&p.altitude_m, "altitude_m", 0.0, 1.0)?,
+                    sig(&p.roll_deg, "roll_deg", 0.0, deg)?,
+                    sig(&p.pitch_deg, "pitch_deg", 0.0, deg)?,
+                    sig(&p.yaw_deg, "yaw_deg", yaw0, deg)?,
+                ];
+                PhaseKind::Flight(Box::new(Flight::new(
+                    autopilot.clone(),
+                    vehicle.rotors().to_vec(),
+                    setpoints,
+                )))
+            }
+        };
+        phases.push(Phase { name, kind, until });
+        prev = Some(p.kind);
+    }
+    let t = vehicle.transition();
+    Ok(super::Transition::new(
+        phases,
+        t.extend_s,
+        t.retract_s,
+        t.min_dwell_s,
+    ))
+}
+
 /// `35` → "35", `-7.5` → "m7.5" (file-name friendly).
 fn fmt_angle(d: f64) -> String {
     let s = format!("{}", d.abs());
@@ -317,6 +484,7 @@ fn check_sections(cfg: &ScenarioConfig, src: &Source) -> Result<(), ConfigError>
         ("pitch", cfg.pitch.is_some(), ScenarioKind::Pitch),
         ("hover", cfg.hover.is_some(), ScenarioKind::Hover),
         ("flight", cfg.flight.is_some(), ScenarioKind::Flight),
+        ("phase", !cfg.phase.is_empty(), ScenarioKind::Transition),
     ];
     for (key, there, kind) in present {
         if there && kind != cfg.kind {

@@ -177,6 +177,7 @@ impl Driver for Flight {
     fn inputs(&self, t: f64, x: &StateVector) -> Inputs {
         let mut u = Inputs {
             medium: Medium::Air,
+            rotors_on: true,
             ..Inputs::default()
         };
         if let Some(mem) = &self.memory {

@@ -63,8 +63,9 @@ impl Observer for TrackMetrics {
             let d = p - p0;
             self.path_3d += d.norm();
             self.path_xz += (d.x * d.x + d.z * d.z).sqrt();
-            // The surface z = 0 crossed between samples: linear interpolation of the time.
-            if (p0.z >= 0.0) != (z >= 0.0) {
+            // The surface z = 0 crossed between samples: linear interpolation of the time. A
+            // sample exactly at z = 0 (a vehicle placed at the surface) is on neither side.
+            if p0.z * z < 0.0 {
                 self.crossings.push(t0 + (s.t_s - t0) * p0.z / (p0.z - z));
             }
         }

@@ -8,6 +8,7 @@ mod metrics;
 mod runner;
 mod schedule;
 mod signal;
+mod transition;
 
 pub use flight::{Flight, LOOPS, loop_metrics};
 pub use manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
@@ -18,6 +19,7 @@ pub use runner::{
 };
 pub use schedule::{ActuatorSchedule, PiecewiseLinear, Schedule};
 pub use signal::{Breakpoints, Signal};
+pub use transition::{ArmMotion, Arms, Phase, PhaseKind, Transition, Until};
 
 use crate::Error;
 use crate::config::{ConfigError, Overrides, ScenarioKind};
@@ -50,6 +52,8 @@ pub enum Plan {
     TurningCircle(TurningCircle),
     /// Flight with the vehicle's autopilot (kinds `hover` and `flight`).
     Flight(Box<Flight>),
+    /// Phases underwater, at the surface and in flight.
+    Transition(Box<Transition>),
 }
 
 /// A validated scenario, ready to run.
@@ -188,6 +192,11 @@ impl Scenario {
             }
             Plan::Flight(f) => {
                 let mut d = (**f).clone();
+                let o = self.drive(&case.name, out_dir, &mut d, &mut track)?;
+                (o, d.to_json())
+            }
+            Plan::Transition(tr) => {
+                let mut d = (**tr).clone();
                 let o = self.drive(&case.name, out_dir, &mut d, &mut track)?;
                 (o, d.to_json())
             }

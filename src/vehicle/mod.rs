@@ -165,6 +165,11 @@ pub struct Inputs {
     /// [`IDX_CONTROL`]), computed by the controller from the same state: the solver integrates
     /// them with the body.
     pub control_dot: [f64; CONTROL_DIM],
+    /// Held at the surface while the arms move (the published model's behaviour): the rigid
+    /// body does not move (ṗ = 0, q̇ = 0, ν̇ = 0); actuator lags and controller states go on.
+    pub frozen: bool,
+    /// Whether the rotors act: in air with the arms extended.
+    pub rotors_on: bool,
 }
 
 /// Which dynamics apply.
@@ -260,6 +265,7 @@ pub struct Vehicle {
     thrusters: Vec<Thruster>,
     aerial: Aerial,
     autopilot: Option<crate::control::Autopilot>,
+    transition: crate::config::TransitionConfig,
 }
 
 impl Vehicle {
@@ -282,7 +288,19 @@ impl Vehicle {
             thrusters: Vec::new(),
             aerial: Aerial::new(air, Vec::new()),
             autopilot: None,
+            transition: crate::config::TransitionConfig::default(),
         }
+    }
+
+    /// Sets the arm times, surface behaviour and switch dwell.
+    pub fn with_transition(mut self, t: crate::config::TransitionConfig) -> Self {
+        self.transition = t;
+        self
+    }
+
+    /// The arm times, surface behaviour and switch dwell.
+    pub fn transition(&self) -> &crate::config::TransitionConfig {
+        &self.transition
     }
 
     /// Sets (or removes) the flight controller.
@@ -416,7 +434,8 @@ impl Vehicle {
                     loads.thrusters[k] = t.wrench(self.thruster_voltage(k, x, inputs));
                 }
             }
-            Medium::Air => loads.rotors = self.rotor_wrench(x, inputs, &w),
+            Medium::Air if inputs.rotors_on => loads.rotors = self.rotor_wrench(x, inputs, &w),
+            Medium::Air => {}
         }
         loads
     }
@@ -478,7 +497,8 @@ impl Vehicle {
                     tau += t.wrench(self.thruster_voltage(k, x, inputs));
                 }
             }
-            Medium::Air => tau += self.rotor_wrench(x, inputs, &omega_b),
+            Medium::Air if inputs.rotors_on => tau += self.rotor_wrench(x, inputs, &omega_b),
+            Medium::Air => {}
         }
         // Actuator lags run in either medium (a motor spins up whether or not it acts).
         for (k, t) in self.thrusters.iter().enumerate() {
@@ -492,6 +512,11 @@ impl Vehicle {
                 let i = IDX_ROTOR + k;
                 dx[i] = (r.clamp(inputs.rotors_rad_s[k]) - x[i]) / r.time_constant_s();
             }
+        }
+        dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
+            .copy_from_slice(&inputs.control_dot);
+        if inputs.frozen {
+            return dx;
         }
         let nu_dot = self.hull_in(inputs.medium).acceleration(&r_nb, &nu, &tau);
         let p_dot = r_nb * v_b;

@@ -23,6 +23,7 @@ fn run(rel: &str) -> CaseResult {
 fn air() -> Inputs {
     Inputs {
         medium: Medium::Air,
+        rotors_on: true,
         ..Inputs::default()
     }
 }

@@ -8,5 +8,6 @@ mod cli;
 mod integrators;
 mod invariants;
 mod reproduction;
+mod transition;
 mod validation;
 mod vehicles;
