@@ -73,5 +73,31 @@ fn many_steps(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, derivative, single_steps, many_steps);
+/// The corrected Acutus (`data/vehicles/acutus`): one RK4 step underwater (hull, three control
+/// surfaces, thruster) at 2 m/s with the rudder and flaps deflected, and one in the air (four
+/// rotors with motor lag and gyroscopic torque; the controller tick is not included).
+fn acutus_steps(c: &mut Criterion) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/vehicles/acutus/vehicle.toml");
+    let vehicle = acutus::config::load_vehicle(&path).expect("shipped vehicle");
+    let tab = Method::Rk4.tableau();
+    let mut x = fixtures::cylinder_in_motion();
+    x[7] = 2.0;
+    let mut water = Inputs::default();
+    water.surfaces_rad[..3].copy_from_slice(&[0.2, -0.05, -0.05]);
+    water.thrusters_v[0] = 12.0;
+    c.bench_function("step/acutus_underwater_rk4", |b| {
+        b.iter(|| vehicle.step(&tab, 1.0, 0.01, black_box(&x), |_, _| black_box(water)))
+    });
+    let mut air = Inputs {
+        medium: acutus::vehicle::Medium::Air,
+        rotors_on: true,
+        ..Inputs::default()
+    };
+    air.rotors_rad_s[..4].copy_from_slice(&[540.0, 560.0, 550.0, 545.0]);
+    c.bench_function("step/acutus_air_rk4", |b| {
+        b.iter(|| vehicle.step(&tab, 1.0, 0.004, black_box(&x), |_, _| black_box(air)))
+    });
+}
+
+criterion_group!(benches, derivative, single_steps, many_steps, acutus_steps);
 criterion_main!(benches);
