@@ -82,6 +82,38 @@ fn given(b: bool) -> &'static str {
     if b { "given" } else { "absent" }
 }
 
+/// Checks a list of named entries (`[[control_surface]]`, `[[thruster]]`, `[[rotor]]`): at
+/// most `max`, each name file-name safe (it names CSV columns) and not `all` (the scenario
+/// keyword for every entry), and unique.
+fn check_names<'a>(
+    src: &Source,
+    section: &str,
+    names: impl ExactSizeIterator<Item = &'a str> + Clone,
+    max: usize,
+) -> Result<(), ConfigError> {
+    if names.len() > max {
+        return Err(src.invalid(section, format!("at most {max} entries"), names.len()));
+    }
+    for (i, name) in names.clone().enumerate() {
+        let key = format!("{section}[{i}].name");
+        if !super::is_safe_name(name) || name == "all" {
+            return Err(src.invalid(
+                &key,
+                "a name of letters, digits, '_', '-', '.' other than `all` (it names CSV columns)",
+                format!("{name:?}"),
+            ));
+        }
+        if names.clone().take(i).any(|o| o == name) {
+            return Err(src.invalid(
+                &key,
+                format!("unique among the {section} entries"),
+                format!("{name:?}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn unit(src: &Source, key: &str, v: [f64; 3]) -> Result<Unit<Vector3<f64>>, ConfigError> {
     let v = Vector3::from(v);
     if v.norm() < 1e-9 {
@@ -94,30 +126,15 @@ pub(super) fn build_surfaces(
     src: &Source,
     cfgs: &[ControlSurfaceConfig],
 ) -> Result<Vec<ControlSurface>, ConfigError> {
-    if cfgs.len() > MAX_SURFACES {
-        return Err(src.invalid(
-            "control_surface",
-            format!("at most {MAX_SURFACES} entries"),
-            cfgs.len(),
-        ));
-    }
+    check_names(
+        src,
+        "control_surface",
+        cfgs.iter().map(|c| c.name.as_str()),
+        MAX_SURFACES,
+    )?;
     let mut out = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
         let key = |k: &str| format!("control_surface[{i}].{k}");
-        if !super::is_safe_name(&c.name) {
-            return Err(src.invalid(
-                &key("name"),
-                "a name of letters, digits, '_', '-', '.' (it names CSV columns)",
-                format!("{:?}", c.name),
-            ));
-        }
-        if cfgs[..i].iter().any(|o| o.name == c.name) {
-            return Err(src.invalid(
-                &key("name"),
-                "unique among control surfaces",
-                format!("{:?}", c.name),
-            ));
-        }
         positive(src, &key("area_m2"), c.area_m2)?;
         let hinge = unit(src, &key("hinge_axis"), c.hinge_axis)?;
         if hinge.cross(&Vector3::x()).norm() < 1e-6 {
@@ -197,30 +214,15 @@ pub(super) fn build_thrusters(
     src: &Source,
     cfgs: &[ThrusterConfig],
 ) -> Result<Vec<Thruster>, ConfigError> {
-    if cfgs.len() > MAX_THRUSTERS {
-        return Err(src.invalid(
-            "thruster",
-            format!("at most {MAX_THRUSTERS} entries"),
-            cfgs.len(),
-        ));
-    }
+    check_names(
+        src,
+        "thruster",
+        cfgs.iter().map(|c| c.name.as_str()),
+        MAX_THRUSTERS,
+    )?;
     let mut out = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
         let key = |k: &str| format!("thruster[{i}].{k}");
-        if !super::is_safe_name(&c.name) || c.name == "all" {
-            return Err(src.invalid(
-                &key("name"),
-                "a name of letters, digits, '_', '-', '.' other than `all` (it names CSV columns)",
-                format!("{:?}", c.name),
-            ));
-        }
-        if cfgs[..i].iter().any(|o| o.name == c.name) {
-            return Err(src.invalid(
-                &key("name"),
-                "unique among thrusters",
-                format!("{:?}", c.name),
-            ));
-        }
         let axis = unit(src, &key("direction"), c.direction)?;
         positive(src, &key("max_command_v"), c.max_command_v)?;
         if c.time_constant_s < 0.0 {
@@ -293,22 +295,15 @@ fn up() -> [f64; 3] {
 const RPM: f64 = std::f64::consts::PI / 30.0;
 
 pub(super) fn build_rotors(src: &Source, cfgs: &[RotorConfig]) -> Result<Vec<Rotor>, ConfigError> {
-    if cfgs.len() > MAX_ROTORS {
-        return Err(src.invalid("rotor", format!("at most {MAX_ROTORS} entries"), cfgs.len()));
-    }
+    check_names(
+        src,
+        "rotor",
+        cfgs.iter().map(|c| c.name.as_str()),
+        MAX_ROTORS,
+    )?;
     let mut out = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
         let key = |k: &str| format!("rotor[{i}].{k}");
-        if !super::is_safe_name(&c.name) || c.name == "all" {
-            return Err(src.invalid(
-                &key("name"),
-                "a name of letters, digits, '_', '-', '.' other than `all` (it names CSV columns)",
-                format!("{:?}", c.name),
-            ));
-        }
-        if cfgs[..i].iter().any(|o| o.name == c.name) {
-            return Err(src.invalid(&key("name"), "unique among rotors", format!("{:?}", c.name)));
-        }
         let axis = unit(src, &key("axis"), c.axis)?;
         if c.spin != 1.0 && c.spin != -1.0 {
             return Err(src.invalid(&key("spin"), "+1 or -1", c.spin));
@@ -383,4 +378,39 @@ pub(super) fn build_rotors(src: &Source, cfgs: &[RotorConfig]) -> Result<Vec<Rot
         ));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn entry_names_must_be_safe_unique_and_not_all() {
+        let src = Source::from_text(Path::new("v.toml"), String::new());
+        let ok = check_names(&src, "rotor", ["a", "b-2", "c.x"].into_iter(), 8);
+        assert!(ok.is_ok());
+        let e = check_names(&src, "rotor", ["a", "a"].into_iter(), 8)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "v.toml: rotor[1].name must be unique among the rotor entries, got \"a\""
+        );
+        let e = check_names(&src, "thruster", ["../x"].into_iter(), 4)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("thruster[0].name must be a name of letters"),
+            "{e}"
+        );
+        let e = check_names(&src, "thruster", ["all"].into_iter(), 4)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("other than `all`"), "{e}");
+        let e = check_names(&src, "thruster", ["a", "b"].into_iter(), 1)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "v.toml: thruster must be at most 1 entries, got 2");
+    }
 }

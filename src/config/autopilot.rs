@@ -172,7 +172,7 @@ pub(crate) fn build(
 ) -> Result<crate::control::Autopilot, ConfigError> {
     use crate::control::{
         Allocation, Autopilot, Cascade, CascadeAutopilot, CascadeGains, CommandMixer,
-        DirectAutopilot, Pid, PidState, RotorGeometry,
+        DirectAutopilot, Pid, RotorGeometry,
     };
     let rotors = aerial.rotors();
     if rotors.is_empty() {
@@ -251,17 +251,6 @@ pub(crate) fn build(
                     g(&c.rate[2], "rate[2]")?,
                 ],
             };
-            let all = [
-                gains.altitude,
-                gains.climb_rate,
-                gains.attitude[0],
-                gains.attitude[1],
-                gains.attitude[2],
-                gains.rate[0],
-                gains.rate[1],
-                gains.rate[2],
-            ];
-            let initial: [PidState; 8] = std::array::from_fn(|i| PidState::initial(&all[i]));
             let hover = aerial.hull().restoring().weight_n();
             let timing = c.timing();
             let cascade = Cascade::new(gains, hover, timing)
@@ -285,7 +274,7 @@ pub(crate) fn build(
             let allocation = Allocation::new(&geometry)
                 .map_err(|e| src.invalid("rotor", "a rotor layout with full authority", e))?;
             Ok(Autopilot::Cascade(Box::new(CascadeAutopilot::new(
-                cascade, timing, allocation, initial,
+                cascade, timing, allocation,
             ))))
         }
     }

@@ -75,23 +75,15 @@ pub struct CascadeAutopilot {
     cascade: Cascade,
     timing: PidTiming,
     allocation: Allocation,
-    initial: [PidState; 8],
 }
 
 impl CascadeAutopilot {
-    /// Builds the autopilot (`timing` as the cascade was built with; `initial` the eight
-    /// loops' initial states, in the cascade's order).
-    pub fn new(
-        cascade: Cascade,
-        timing: PidTiming,
-        allocation: Allocation,
-        initial: [PidState; 8],
-    ) -> Self {
+    /// Builds the autopilot (`timing` as the cascade was built with).
+    pub fn new(cascade: Cascade, timing: PidTiming, allocation: Allocation) -> Self {
         Self {
             cascade,
             timing,
             allocation,
-            initial,
         }
     }
 
@@ -175,7 +167,7 @@ impl Autopilot {
                     .and_then(|l| l.as_ref())
                     .map_or(PidState::default(), |p| p.initial_state())
             }),
-            Autopilot::Cascade(c) => c.initial,
+            Autopilot::Cascade(c) => c.cascade.initial_states(),
         };
         if self.timing() == PidTiming::Continuous {
             for (i, s) in states.iter().enumerate() {
