@@ -77,7 +77,8 @@ fn many_steps(c: &mut Criterion) {
 /// surfaces, thruster) at 2 m/s with the rudder and flaps deflected, and one in the air (four
 /// rotors with motor lag and gyroscopic torque; the controller tick is not included).
 fn acutus_steps(c: &mut Criterion) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/vehicles/acutus/vehicle.toml");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/vehicles/acutus/vehicle.toml");
     let vehicle = acutus::config::load_vehicle(&path).expect("shipped vehicle");
     let tab = Method::Rk4.tableau();
     let mut x = fixtures::cylinder_in_motion();

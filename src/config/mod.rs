@@ -22,7 +22,7 @@ pub use scenario::{
 pub use source::Source;
 pub(crate) use vehicle::positive;
 pub use vehicle::{
-    AddedMassConfig, AerialConfig, DampingConfig, EnvironmentConfig, RestoringConfig,
+    AddedMassConfig, AerialConfig, DampingConfig, EnvironmentConfig, MediumRule, RestoringConfig,
     RigidBodyConfig, SurfaceBehaviour, TransitionConfig, VehicleConfig, load_vehicle,
 };
 

@@ -101,6 +101,9 @@ pub struct ScenarioConfig {
     /// `[[phase]]`, for `kind = "transition"`.
     #[serde(default)]
     pub phase: Vec<PhaseConfig>,
+    /// For `kind = "transition"`: `switch` or `blend`, overriding the vehicle's
+    /// `[transition] medium`.
+    pub medium_rule: Option<crate::config::MediumRule>,
 }
 
 /// The kind of a transition phase.
@@ -336,7 +339,8 @@ pub struct ZigzagConfig {
     /// `step` (default) or `interpolated`.
     #[serde(default)]
     pub reversal: Reversal,
-    /// Window [t0, t1] for the mean pitch and surge, s (default [20, duration_s]).
+    /// Window [t0, t1] for the mean pitch and surge, s (default: from 20 s after the start to
+    /// the end, or the whole run when it is 20 s or shorter).
     pub metrics_window_s: Option<[f64; 2]>,
     /// Surfaces driven: a name or kind (default `rudder`).
     pub surface: Option<String>,

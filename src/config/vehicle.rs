@@ -80,6 +80,26 @@ pub struct TransitionConfig {
     /// (default 0.1): a vehicle bobbing at z ≈ 0 does not chatter between media.
     #[serde(default = "dwell")]
     pub min_dwell_s: f64,
+    /// `switch` (default: the paper's ζ = 1 when z < 0) or `blend` (partial immersion).
+    #[serde(default)]
+    pub medium: MediumRule,
+    /// Length of the equivalent cylinder for `blend`, m (along body x, centred at the CB).
+    pub hull_length_m: Option<f64>,
+    /// Radius of the equivalent cylinder for `blend`, m.
+    pub hull_radius_m: Option<f64>,
+}
+
+/// How the medium is decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MediumRule {
+    /// Paper eq. (12b): water dynamics while z ≥ 0, air dynamics while z < 0, switched at the
+    /// located crossing.
+    #[default]
+    Switch,
+    /// The submerged fraction σ of the hull scales buoyancy (at the wetted centroid), added
+    /// mass and damping; ζ = 1 - σ; continuous across the surface.
+    Blend,
 }
 
 fn extend() -> f64 {
@@ -99,6 +119,9 @@ impl Default for TransitionConfig {
             retract_s: retract(),
             surface: SurfaceBehaviour::Hold,
             min_dwell_s: dwell(),
+            medium: MediumRule::Switch,
+            hull_length_m: None,
+            hull_radius_m: None,
         }
     }
 }
@@ -419,20 +442,43 @@ impl VehicleConfig {
             None => None,
         };
         let t = self.transition;
-        for (key, v) in [
-            ("transition.extend_s", t.extend_s),
-            ("transition.retract_s", t.retract_s),
-            ("transition.min_dwell_s", t.min_dwell_s),
-        ] {
-            if v < 0.0 {
-                return Err(src.invalid(key, ">= 0", v));
-            }
+        positive(src, "transition.extend_s", t.extend_s)?;
+        positive(src, "transition.retract_s", t.retract_s)?;
+        if t.min_dwell_s < 0.0 {
+            return Err(src.invalid("transition.min_dwell_s", ">= 0", t.min_dwell_s));
         }
+        let immersion = match (t.hull_length_m, t.hull_radius_m) {
+            (Some(l), Some(r)) => {
+                positive(src, "transition.hull_length_m", l)?;
+                positive(src, "transition.hull_radius_m", r)?;
+                Some(crate::hydro::Immersion::new(
+                    Vector3::from(self.restoring.cb_m),
+                    l,
+                    r,
+                ))
+            }
+            (None, None) if t.medium == MediumRule::Blend => {
+                return Err(src.invalid(
+                    "transition.medium",
+                    "given with hull_length_m and hull_radius_m for \"blend\"",
+                    "blend without a hull shape",
+                ));
+            }
+            (None, None) => None,
+            _ => {
+                return Err(src.invalid(
+                    "transition.hull_length_m",
+                    "given together with hull_radius_m",
+                    "one of the two",
+                ));
+            }
+        };
         Ok(Vehicle::new(name, environment, hull)
             .with_actuators(surfaces, thrusters)
             .with_aerial(aerial)
             .with_autopilot(autopilot)
-            .with_transition(t))
+            .with_transition(t)
+            .with_immersion(immersion))
     }
 
     fn build_aerial(

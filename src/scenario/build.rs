@@ -320,6 +320,19 @@ fn transition_phases(
     let n = cfg.phase.len();
     let mut phases = Vec::with_capacity(n);
     let mut prev: Option<PhaseKindConfig> = None;
+    // The arms' state as the phases leave them (None before the first phase decides it).
+    let mut arms_out: Option<bool> = None;
+    let mut last_end = cfg.start_time_s;
+    if let Some(rate) = vehicle.autopilot().and_then(|a| a.rate_hz())
+        && cfg.phase.iter().any(|p| p.kind == PhaseKindConfig::Flight)
+        && rate * cfg.dt_s > 1.0 + 1e-9
+    {
+        return Err(src.invalid(
+            "dt_s",
+            format!("<= the autopilot's period 1/{rate} Hz = {} s", 1.0 / rate),
+            cfg.dt_s,
+        ));
+    }
     for (i, p) in cfg.phase.iter().enumerate() {
         let key = |k: &str| format!("phase[{i}].{k}");
         let kind_name = match p.kind {
@@ -376,11 +389,14 @@ fn transition_phases(
                 Until::End
             }
             UntilConfig::Time => match p.until_time_s {
-                Some(t) if t > cfg.start_time_s => Until::Time(t),
+                Some(t) if t > last_end => {
+                    last_end = t;
+                    Until::Time(t)
+                }
                 Some(t) => {
                     return Err(src.invalid(
                         &key("until_time_s"),
-                        format!("> start_time_s ({} s)", cfg.start_time_s),
+                        format!("> start_time_s and every earlier phase's end ({last_end} s)"),
                         t,
                     ));
                 }
@@ -396,6 +412,14 @@ fn transition_phases(
         let name = p.name.clone().unwrap_or_else(|| format!("{kind_name}-{i}"));
         let kind = match p.kind {
             PhaseKindConfig::Underwater => {
+                if arms_out == Some(true) {
+                    return Err(src.invalid(
+                        &key("kind"),
+                        "with the arms retracted: first, or after a surface phase that retracts them",
+                        "underwater",
+                    ));
+                }
+                arms_out = Some(false);
                 let mut act = ActuatorSchedule::default();
                 ctx.surface_signals(&mut act, &key("surface_deg"), &p.surface_deg)?;
                 ctx.thruster_signals(
@@ -413,6 +437,18 @@ fn transition_phases(
                     None if prev == Some(PhaseKindConfig::Flight) => ArmMotion::Retract,
                     None => ArmMotion::Extend,
                 };
+                let extend = arms == ArmMotion::Extend;
+                if arms_out == Some(extend) {
+                    return Err(src.invalid(
+                        &key("arms"),
+                        format!(
+                            "a motion the arms can make (they are already {})",
+                            if extend { "extended" } else { "retracted" }
+                        ),
+                        if extend { "extend" } else { "retract" },
+                    ));
+                }
+                arms_out = Some(extend);
                 PhaseKind::Surface {
                     arms,
                     behaviour: p.behaviour.unwrap_or(vehicle.transition().surface),
@@ -428,13 +464,14 @@ fn transition_phases(
                         "flight",
                     ));
                 };
-                if prev == Some(PhaseKindConfig::Underwater) {
+                if arms_out == Some(false) || prev == Some(PhaseKindConfig::Underwater) {
                     return Err(src.invalid(
                         &key("kind"),
-                        "after a surface phase that extends the arms (not straight after underwater)",
+                        "with the arms extended: first, or after a surface phase that extends them",
                         "flight",
                     ));
                 }
+                arms_out = Some(true);
                 let deg = 1f64.to_radians();
                 let sig = |c: &Option<SignalConfig>, k: &str, default: f64, scale: f64| match c {
                     Some(c) => ctx.signal(&key(k), c).map(|s| s.scaled(scale)),
@@ -457,11 +494,20 @@ fn transition_phases(
         prev = Some(p.kind);
     }
     let t = vehicle.transition();
+    let rule = cfg.medium_rule.unwrap_or(t.medium);
+    if rule == crate::config::MediumRule::Blend && vehicle.immersion().is_none() {
+        return Err(src.invalid(
+            "medium_rule",
+            "\"switch\" for a vehicle without [transition] hull_length_m and hull_radius_m",
+            "blend",
+        ));
+    }
     Ok(super::Transition::new(
         phases,
         t.extend_s,
         t.retract_s,
         t.min_dwell_s,
+        rule,
     ))
 }
 
@@ -491,8 +537,9 @@ fn check_sections(cfg: &ScenarioConfig, src: &Source) -> Result<(), ConfigError>
             return Err(src.invalid(
                 key,
                 format!(
-                    "absent for kind = \"{}\" (it belongs to kind = \"{key}\")",
-                    cfg.kind.as_str()
+                    "absent for kind = \"{}\" (it belongs to kind = \"{}\")",
+                    cfg.kind.as_str(),
+                    kind.as_str()
                 ),
                 "a [".to_string() + key + "] section",
             ));
@@ -502,7 +549,11 @@ fn check_sections(cfg: &ScenarioConfig, src: &Source) -> Result<(), ConfigError>
             ScenarioKind::Schedule | ScenarioKind::Hover | ScenarioKind::Flight
         );
         if !there && kind == cfg.kind && !optional {
-            return Err(src.invalid(key, format!("present for kind = \"{key}\""), "missing"));
+            return Err(src.invalid(
+                key,
+                format!("present for kind = \"{}\"", kind.as_str()),
+                "missing",
+            ));
         }
     }
     Ok(())

@@ -284,7 +284,7 @@ pub fn simulate<D: Driver, O: Observer>(
             t_s: t,
             x,
             inputs: &u,
-            zeta: u.medium.zeta(),
+            zeta: vehicle.zeta(x, &u),
             record,
             extras: &extras,
         })

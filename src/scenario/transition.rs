@@ -101,6 +101,7 @@ pub struct Transition {
     retract_s: f64,
     dwell_s: f64,
     medium: Medium,
+    blend: bool,
     last_switch_s: f64,
     events: Vec<(f64, String)>,
     arm_times: Vec<(f64, f64, &'static str)>,
@@ -109,7 +110,17 @@ pub struct Transition {
 impl Transition {
     /// Phases with the vehicle's arm times (s) and switch dwell (s); the arms start retracted
     /// when the first phase is underwater or extends them, else extended.
-    pub fn new(phases: Vec<Phase>, extend_s: f64, retract_s: f64, dwell_s: f64) -> Self {
+    ///
+    /// With the `blend` rule every phase but a hold uses [`Medium::Blend`] (partial immersion);
+    /// with `switch` the phase decides the medium, floating uses the switch rule.
+    pub fn new(
+        phases: Vec<Phase>,
+        extend_s: f64,
+        retract_s: f64,
+        dwell_s: f64,
+        rule: crate::config::MediumRule,
+    ) -> Self {
+        let blend = rule == crate::config::MediumRule::Blend;
         let arms = match phases.first().map(|p| &p.kind) {
             Some(PhaseKind::Underwater(_))
             | Some(PhaseKind::Surface {
@@ -119,6 +130,7 @@ impl Transition {
             _ => Arms::Extended,
         };
         let medium = match phases.first().map(|p| &p.kind) {
+            _ if blend => Medium::Blend,
             Some(PhaseKind::Flight(_)) => Medium::Air,
             _ => Medium::Water,
         };
@@ -130,6 +142,7 @@ impl Transition {
             retract_s,
             dwell_s,
             medium,
+            blend,
             last_switch_s: f64::NEG_INFINITY,
             events: Vec::new(),
             arm_times: Vec::new(),
@@ -217,6 +230,7 @@ impl Transition {
     }
 
     fn set_medium(&mut self, t: f64, m: Medium) {
+        let m = if self.blend { Medium::Blend } else { m };
         if m != self.medium {
             self.medium = m;
             self.last_switch_s = t;
@@ -259,7 +273,10 @@ impl Driver for Transition {
     fn inputs(&self, t: f64, x: &StateVector) -> Inputs {
         match &self.phase().kind {
             PhaseKind::Underwater(act) => {
-                let mut u = Inputs::default();
+                let mut u = Inputs {
+                    medium: self.medium,
+                    ..Inputs::default()
+                };
                 act.apply(t, &mut u);
                 u
             }
@@ -271,6 +288,7 @@ impl Driver for Transition {
             PhaseKind::Flight(f) => {
                 let mut u = f.inputs(t, x);
                 u.rotors_on = self.arms == Arms::Extended;
+                u.medium = self.medium;
                 u
             }
         }
@@ -306,11 +324,13 @@ impl Driver for Transition {
         {
             self.finish_arms(done);
         }
-        // Floating at the surface: the switch rule, at step boundaries, with the dwell.
+        // Floating at the surface: the switch rule, at step boundaries, with the dwell (blend
+        // needs no switching).
         if let PhaseKind::Surface {
             behaviour: SurfaceBehaviour::Float,
             ..
         } = self.phase().kind
+            && !self.blend
         {
             let rule = if x[2] < 0.0 {
                 Medium::Air

@@ -181,13 +181,18 @@ pub enum Medium {
     Water,
     /// In air: M = M_RB, aerial drag, weight only; rotors act, thrusters and surfaces do not.
     Air,
+    /// Partly immersed: the submerged fraction σ of the hull (from the vehicle's immersion
+    /// model) scales buoyancy, added mass and damping; actuators act on their own side of the
+    /// surface. Needs [`Vehicle::immersion`].
+    Blend,
 }
 
 impl Medium {
-    /// ζ of the paper's eq. (12): 1 in air, 0 in water.
+    /// ζ of the paper's eq. (12) for the two pure media: 1 in air, 0 in water (for
+    /// [`Medium::Blend`] see [`Vehicle::zeta`]).
     pub fn zeta(self) -> f64 {
         match self {
-            Medium::Water => 0.0,
+            Medium::Water | Medium::Blend => 0.0,
             Medium::Air => 1.0,
         }
     }
@@ -266,6 +271,7 @@ pub struct Vehicle {
     aerial: Aerial,
     autopilot: Option<crate::control::Autopilot>,
     transition: crate::config::TransitionConfig,
+    immersion: Option<crate::hydro::Immersion>,
 }
 
 impl Vehicle {
@@ -289,6 +295,41 @@ impl Vehicle {
             aerial: Aerial::new(air, Vec::new()),
             autopilot: None,
             transition: crate::config::TransitionConfig::default(),
+            immersion: None,
+        }
+    }
+
+    /// Sets the partial-immersion model (needed by [`Medium::Blend`]).
+    pub fn with_immersion(mut self, immersion: Option<crate::hydro::Immersion>) -> Self {
+        self.immersion = immersion;
+        self
+    }
+
+    /// The partial-immersion model.
+    pub fn immersion(&self) -> Option<&crate::hydro::Immersion> {
+        self.immersion.as_ref()
+    }
+
+    /// The wetted part of the hull at `x` (σ = 1 when no immersion model is configured and the
+    /// origin is below the surface, 0 above).
+    #[inline]
+    pub fn wetted(&self, x: &StateVector) -> crate::hydro::Wetted {
+        let r_nb = rotation_from_wxyz(quaternion_of(x));
+        match &self.immersion {
+            Some(im) => im.wetted(x[2], &r_nb),
+            None => crate::hydro::Wetted {
+                fraction: if x[2] >= 0.0 { 1.0 } else { 0.0 },
+                centroid_m: self.hull.restoring().r_b_m(),
+            },
+        }
+    }
+
+    /// ζ at state `x` under `inputs`: 1 in air, 0 in water, 1 - σ when blending.
+    #[inline]
+    pub fn zeta(&self, x: &StateVector, inputs: &Inputs) -> f64 {
+        match inputs.medium {
+            Medium::Blend => 1.0 - self.wetted(x).fraction,
+            m => m.zeta(),
         }
     }
 
@@ -405,7 +446,7 @@ impl Vehicle {
     #[inline]
     pub fn hull_in(&self, medium: Medium) -> &Hull {
         match medium {
-            Medium::Water => &self.hull,
+            Medium::Water | Medium::Blend => &self.hull,
             Medium::Air => &self.aerial.hull,
         }
     }
@@ -436,6 +477,15 @@ impl Vehicle {
             }
             Medium::Air if inputs.rotors_on => loads.rotors = self.rotor_wrench(x, inputs, &w),
             Medium::Air => {}
+            Medium::Blend => {
+                let b = self.blend_terms(x, inputs);
+                loads.coriolis = -b.coriolis;
+                loads.damping = -b.damping;
+                loads.restoring = -b.restoring;
+                loads.surfaces = b.surfaces;
+                loads.thrusters = b.thrusters;
+                loads.rotors = b.rotors;
+            }
         }
         loads
     }
@@ -499,6 +549,7 @@ impl Vehicle {
             }
             Medium::Air if inputs.rotors_on => tau += self.rotor_wrench(x, inputs, &omega_b),
             Medium::Air => {}
+            Medium::Blend => {}
         }
         // Actuator lags run in either medium (a motor spins up whether or not it acts).
         for (k, t) in self.thrusters.iter().enumerate() {
@@ -518,7 +569,20 @@ impl Vehicle {
         if inputs.frozen {
             return dx;
         }
-        let nu_dot = self.hull_in(inputs.medium).acceleration(&r_nb, &nu, &tau);
+        let nu_dot = if inputs.medium == Medium::Blend {
+            let b = self.blend_terms(x, inputs);
+            let total = tau - b.coriolis - b.damping - b.restoring
+                + b.surfaces.iter().sum::<Vector6<f64>>()
+                + b.thrusters.iter().sum::<Vector6<f64>>()
+                + b.rotors;
+            let m = self.hull.rigid_body().m_rb() + b.fraction * self.hull.added_mass().m_a();
+            match m.cholesky() {
+                Some(c) => c.solve(&total),
+                None => Vector6::repeat(f64::NAN),
+            }
+        } else {
+            self.hull_in(inputs.medium).acceleration(&r_nb, &nu, &tau)
+        };
         let p_dot = r_nb * v_b;
         let q_dot = quaternion_rate(q) * omega_b;
         dx.fixed_rows_mut::<3>(IDX_POS).copy_from(&p_dot);
@@ -561,6 +625,80 @@ impl Vehicle {
     pub fn kinetic_energy_in(&self, x: &StateVector, medium: Medium) -> f64 {
         let nu = nu_of(x);
         0.5 * nu.dot(&(self.hull_in(medium).mass_matrix() * nu))
+    }
+}
+
+/// The terms of the partly immersed vehicle ([`Medium::Blend`]), each on the left of
+/// `M(σ) ν̇ + C ν + D ν + g = τ` except the actuators (on the right).
+struct BlendTerms {
+    fraction: f64,
+    coriolis: Vector6<f64>,
+    damping: Vector6<f64>,
+    restoring: Vector6<f64>,
+    surfaces: [Vector6<f64>; MAX_SURFACES],
+    thrusters: [Vector6<f64>; MAX_THRUSTERS],
+    rotors: Vector6<f64>,
+}
+
+impl Vehicle {
+    /// Partial immersion (Medium::Blend), with σ the submerged fraction and r_c the wetted
+    /// centroid:
+    ///
+    /// ```text
+    /// M(σ) = M_RB + σ M_A,   C ν = C_RB ν + σ C_A ν,   D ν = σ D_water ν + (1 - σ) D_air ν
+    /// g = -[(W - σB) d ; (W r_g - σ B r_c) × d],   d = R_nbᵀ e_z
+    /// ```
+    /// Thrusters and surfaces act when their own point is below the surface, rotors (with the
+    /// arms out) when theirs is above it.
+    fn blend_terms(&self, x: &StateVector, inputs: &Inputs) -> BlendTerms {
+        let r_nb = rotation_from_wxyz(quaternion_of(x));
+        let nu = nu_of(x);
+        let (v, w) = split(&nu);
+        let wet = self.wetted(x);
+        let s = wet.fraction;
+        let hull = &self.hull;
+        let rs = hull.restoring();
+        let d = crate::math::down_in_body(&r_nb);
+        let net = rs.weight_n() - s * rs.buoyancy_n();
+        let arm = rs.weight_n() * rs.r_g_m() - s * rs.buoyancy_n() * wet.centroid_m;
+        let f = net * d;
+        let m = arm.cross(&d);
+        let depth = |p: &Vector3<f64>| x[2] + d.dot(p);
+        let mut terms = BlendTerms {
+            fraction: s,
+            coriolis: hull.rigid_body().coriolis_wrench(&nu)
+                + s * hull.added_mass().coriolis_wrench(&nu),
+            damping: s * hull.damping().wrench(&nu)
+                + (1.0 - s) * self.aerial.hull.damping().wrench(&nu),
+            restoring: Vector6::new(-f.x, -f.y, -f.z, -m.x, -m.y, -m.z),
+            surfaces: [Vector6::zeros(); MAX_SURFACES],
+            thrusters: [Vector6::zeros(); MAX_THRUSTERS],
+            rotors: Vector6::zeros(),
+        };
+        let rho = self.environment.water_density_kg_m3;
+        for (k, sf) in self.surfaces.iter().enumerate() {
+            if depth(&sf.r_cp_m()) > 0.0 {
+                terms.surfaces[k] = sf.wrench(sf.clamp(inputs.surfaces_rad[k]), &v, &w, rho);
+            }
+        }
+        for (k, t) in self.thrusters.iter().enumerate() {
+            if depth(&t.r_m()) > 0.0 {
+                terms.thrusters[k] = t.wrench(self.thruster_voltage(k, x, inputs));
+            }
+        }
+        if inputs.rotors_on {
+            let mut h = Vector3::zeros();
+            for (k, r) in self.aerial.rotors.iter().enumerate() {
+                let speed = self.rotor_speed(k, x, inputs);
+                h += r.angular_momentum(speed);
+                if depth(&r.r_m()) < 0.0 {
+                    terms.rotors += r.wrench(speed);
+                }
+            }
+            let g = -w.cross(&h);
+            terms.rotors += Vector6::new(0.0, 0.0, 0.0, g.x, g.y, g.z);
+        }
+        terms
     }
 }
 

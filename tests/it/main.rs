@@ -4,6 +4,7 @@
 
 mod aerial;
 mod analytic;
+mod blend;
 mod cli;
 mod integrators;
 mod invariants;

@@ -197,3 +197,45 @@ fn shipped_transitions_write_zeta_phase_and_arms_columns() {
     assert!(r.outcome.state[2] > 1.0, "z = {}", r.outcome.state[2]);
     assert!(event_time(&r, "arms retracted") - event_time(&r, "start arms") - 2.0 < 1e-9);
 }
+
+#[test]
+fn blend_transitions_float_at_the_surface_and_finish() {
+    // Water to air with partial immersion: after breaking the surface the vehicle coasts and
+    // floats where σB = W (ζ = 1 - σ = 1/78 with W = 77 N, B = 78 N), takes off when the arms
+    // are out, and holds 5 m.
+    let sc = Scenario::load(
+        &data("scenarios/water-to-air-blend.toml"),
+        &Overrides::default(),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    sc.run(dir.path()).unwrap();
+    let text = std::fs::read_to_string(dir.path().join("water-to-air-blend.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let arms_phase: Vec<&Vec<f64>> = rows.iter().filter(|r| r[col("phase")] == 2.0).collect();
+    let zeta = arms_phase.last().unwrap()[col("zeta")];
+    assert!((zeta - 1.0 / 78.0).abs() < 1e-3, "ζ afloat = {zeta}");
+    let last = rows.last().unwrap();
+    assert!((last[col("z_m")] + 5.0).abs() < 0.01 && last[col("zeta")] == 1.0);
+    // ζ changes continuously: no jump of more than a slice's worth between output rows.
+    for w in rows.windows(2) {
+        assert!(
+            (w[1][col("zeta")] - w[0][col("zeta")]).abs() < 0.5,
+            "{:?}",
+            (w[0][0], w[1][0])
+        );
+    }
+    // Air to water with partial immersion reaches the water and dives.
+    let sc = Scenario::load(
+        &data("scenarios/air-to-water-blend.toml"),
+        &Overrides::default(),
+    )
+    .unwrap();
+    let r = sc.simulate_all().remove(0).unwrap();
+    assert!(r.outcome.state[2] > 1.0, "z = {}", r.outcome.state[2]);
+}
