@@ -42,7 +42,7 @@ fn hover_rotor_speed_is_sqrt_of_weight_over_four_k_t() {
         x[IDX_ROTOR + k] = omega; // rotors already at speed (their lag state)
     }
     let dx = v.derivative(&x, &u);
-    // Level, at rest, rotors at the hover speed: no acceleration at all (the rotors sit 0.12 m
+    // Level, at rest, rotors at the hover speed: no acceleration at all (the rotors sit 0.20 m
     // above the CG on the thrust line through it, and their drag torques cancel in pairs).
     let acc = dx.fixed_rows::<6>(7);
     assert!(acc.amax() < 1e-12, "{acc}");
