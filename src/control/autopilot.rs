@@ -202,19 +202,18 @@ impl Autopilot {
             return;
         };
         let m = measure(x);
-        if let Autopilot::Cascade(c) = self {
-            // The cascade keeps its own tick clock (t = k/rate) and holds between ticks.
-            let cascade = mem.cascade.as_mut().expect("set for a cascade");
-            let cmd = cascade.update(t, sp, &m);
-            c.rotors(cmd, rotors, &mut mem.held_rad_s);
-            return;
-        }
-        if t + 1e-9 < mem.next_tick_s {
-            return;
-        }
-        let dt = 1.0 / rate_hz;
         match self {
+            Autopilot::Cascade(c) => {
+                // The cascade keeps its own tick clock (t = k/rate) and holds between ticks.
+                let cascade = mem.cascade.as_mut().expect("set for a cascade");
+                let cmd = cascade.update(t, sp, &m);
+                c.rotors(cmd, rotors, &mut mem.held_rad_s);
+            }
             Autopilot::Direct(d) => {
+                if t + 1e-9 < mem.next_tick_s {
+                    return;
+                }
+                let dt = 1.0 / rate_hz;
                 let e = d.errors(sp, &m);
                 let mut out = [0.0; 4];
                 for (k, l) in d.loops.iter().enumerate() {
@@ -223,10 +222,9 @@ impl Autopilot {
                     }
                 }
                 d.rotors(out, rotors.len(), &mut mem.held_rad_s);
+                mem.next_tick_s += dt;
             }
-            Autopilot::Cascade(_) => unreachable!("handled above"),
         }
-        mem.next_tick_s += dt;
     }
 
     /// Rotor commands (and, in continuous time, the controller state derivatives) at state `x`.
