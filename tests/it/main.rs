@@ -12,3 +12,4 @@ mod reproduction;
 mod transition;
 mod validation;
 mod vehicles;
+mod examples;
