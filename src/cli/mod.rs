@@ -3,6 +3,7 @@
 
 mod check;
 mod estimate;
+mod list;
 mod progress;
 
 pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs};
@@ -28,18 +29,42 @@ pub struct Cli {
 pub enum Command {
     /// Run a scenario and write one CSV per case plus summary.json.
     ///
-    /// Example: acutus run data/scenarios/buoyant-ascent.toml -o out/ascent
+    /// The time series go to DIR/<case>.csv (first columns t_s, x_m, ..., zeta; see
+    /// docs/output.md), the metrics to DIR/summary.json; files appear only when complete.
+    #[command(
+        after_help = "Examples:\n  acutus run data/scenarios/zigzag.toml\n  acutus run data/scenarios/turning-circle.toml -o out/tc --quiet\n  acutus run data/scenarios/icinco2019/zigzag.toml --vehicle data/vehicles/acutus/vehicle.toml\n  acutus run data/scenarios/hover.toml --dt=0.001\n\nExit codes: 0 success, 1 simulation failed (diverged), 2 bad input or I/O."
+    )]
     Run(RunArgs),
     /// Validate a vehicle or scenario file and print derived quantities (total M, W - B,
-    /// centres, static trim).
-    ///
-    /// Example: acutus check data/vehicles/cylinder/vehicle.toml
+    /// centres, static trim, a dissipation check, surfaces and thrusters).
+    #[command(
+        after_help = "Examples:\n  acutus check data/vehicles/acutus/vehicle.toml\n  acutus check data/scenarios/water-to-air.toml"
+    )]
     Check(CheckArgs),
     /// Estimate model parameters from data: `estimate damping CFD.csv` fits damping
     /// coefficients to a CFD table and writes a `[damping]` section.
     ///
-    /// Example: acutus estimate damping cfd/hull.csv -o damping.toml
+    /// The CFD table format is in docs/cfd-table.md.
+    #[command(
+        after_help = "Example:\n  acutus estimate damping data/vehicles/acutus/cfd/damping.csv -o damping.toml"
+    )]
     Estimate(EstimateArgs),
+    /// List the shipped vehicles and scenarios (from ./data, else the crate's data directory).
+    #[command(after_help = "Example:\n  acutus list")]
+    List(ListArgs),
+}
+
+/// The vehicle a scenario without a `vehicle` key uses: the corrected Acutus of the crate's
+/// data directory.
+pub fn default_vehicle_path() -> PathBuf {
+    list::crate_data_dir().join("vehicles/acutus/vehicle.toml")
+}
+
+/// Arguments of `acutus list`.
+#[derive(Debug, clap::Args)]
+pub struct ListArgs {
+    /// The data directory to list (default: ./data if present, else the crate's).
+    pub dir: Option<PathBuf>,
 }
 
 /// Arguments of `acutus run`.
@@ -136,6 +161,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Run(a) => run_scenario(a, out),
         Command::Check(a) => check::check(&a.file, out),
         Command::Estimate(a) => estimate::estimate(a, out),
+        Command::List(a) => list::list(a.dir, out),
     }
 }
 

@@ -63,8 +63,9 @@ pub struct ScenarioConfig {
     pub description: Option<String>,
     /// Which kind of scenario.
     pub kind: ScenarioKind,
-    /// Path to the vehicle file, relative to this file.
-    pub vehicle: String,
+    /// Path to the vehicle file, relative to this file (default: the corrected Acutus,
+    /// `data/vehicles/acutus/vehicle.toml` of the crate).
+    pub vehicle: Option<String>,
     /// Simulated time, s, > 0.
     pub duration_s: f64,
     /// Time at which the run starts, s (default 0): the clock runs from here for `duration_s`,

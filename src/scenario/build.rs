@@ -46,12 +46,19 @@ pub(super) fn from_config(
     let vehicle_path = overrides
         .vehicle
         .clone()
-        .unwrap_or_else(|| src.resolve(&cfg.vehicle));
+        .unwrap_or_else(|| match &cfg.vehicle {
+            Some(v) => src.resolve(v),
+            None => crate::cli::default_vehicle_path(),
+        });
     if overrides.vehicle.is_none() && !vehicle_path.is_file() {
         return Err(src.invalid(
             "vehicle",
             "the path of an existing vehicle file (relative to the scenario file)",
-            format!("{:?} (looked for {})", cfg.vehicle, vehicle_path.display()),
+            format!(
+                "{:?} (looked for {})",
+                cfg.vehicle.as_deref().unwrap_or("the default vehicle"),
+                vehicle_path.display()
+            ),
         ));
     }
     let (vcfg, vsrc) = VehicleConfig::load(&vehicle_path)?;

@@ -402,3 +402,49 @@ fn failing_rerun_leaves_the_previous_result_intact() {
     );
     assert_no_partial_files(&out_dir);
 }
+
+#[test]
+fn list_shows_the_shipped_vehicles_and_scenarios() {
+    let o = acutus(["list"]);
+    assert_eq!(code(&o), 0);
+    let s = stdout(&o);
+    for needle in [
+        "vehicles/acutus/vehicle.toml",
+        "vehicles/acutus-icinco2019/vehicle.toml",
+        "scenarios/zigzag.toml",
+        "scenarios/icinco2019/saved-run.toml",
+        "transition",
+    ] {
+        assert!(s.contains(needle), "{needle} missing from:\n{s}");
+    }
+}
+
+#[test]
+fn a_scenario_without_a_vehicle_flies_the_corrected_acutus() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("novehicle.toml");
+    std::fs::write(
+        &file,
+        "kind = \"schedule\"\nduration_s = 0.5\n[initial]\nposition_m = [0.0, 0.0, 5.0]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = acutus([
+        "run".as_ref(),
+        file.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains("vehicle acutus"), "{}", stdout(&o));
+    // Every subcommand's help carries examples.
+    for sub in ["run", "check", "estimate", "list"] {
+        let h = acutus([sub, "--help"]);
+        assert_eq!(code(&h), 0);
+        assert!(
+            stdout(&h).contains("Example"),
+            "{sub} --help:\n{}",
+            stdout(&h)
+        );
+    }
+}
