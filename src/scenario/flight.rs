@@ -36,12 +36,33 @@ impl Flight {
 
     /// The setpoints at time `t`.
     pub fn setpoints_at(&self, t: f64) -> Setpoints {
+        self.setpoints_with(|s| s.at(t))
+    }
+
+    /// The setpoints' left limits at `t` (see [`Signal::before`]).
+    pub fn setpoints_before(&self, t: f64) -> Setpoints {
+        self.setpoints_with(|s| s.before(t))
+    }
+
+    fn setpoints_with(&self, value: impl Fn(&Signal) -> f64) -> Setpoints {
         Setpoints {
-            altitude_m: self.setpoints[0].at(t),
-            roll_rad: self.setpoints[1].at(t),
-            pitch_rad: self.setpoints[2].at(t),
-            yaw_rad: self.setpoints[3].at(t),
+            altitude_m: value(&self.setpoints[0]),
+            roll_rad: value(&self.setpoints[1]),
+            pitch_rad: value(&self.setpoints[2]),
+            yaw_rad: value(&self.setpoints[3]),
         }
+    }
+
+    fn inputs_for(&self, sp: &Setpoints, x: &StateVector) -> Inputs {
+        let mut u = Inputs {
+            medium: Medium::Air,
+            rotors_on: true,
+            ..Inputs::default()
+        };
+        if let Some(mem) = &self.memory {
+            self.autopilot.inputs(sp, &self.rotors, x, mem, &mut u);
+        }
+        u
     }
 
     fn record(&mut self, t: f64, x: &StateVector) {
@@ -175,16 +196,15 @@ impl Driver for Flight {
     }
 
     fn inputs(&self, t: f64, x: &StateVector) -> Inputs {
-        let mut u = Inputs {
-            medium: Medium::Air,
-            rotors_on: true,
-            ..Inputs::default()
-        };
-        if let Some(mem) = &self.memory {
-            self.autopilot
-                .inputs(&self.setpoints_at(t), &self.rotors, x, mem, &mut u);
-        }
-        u
+        self.inputs_for(&self.setpoints_at(t), x)
+    }
+
+    fn inputs_before(&self, t: f64, x: &StateVector) -> Inputs {
+        self.inputs_for(&self.setpoints_before(t), x)
+    }
+
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.setpoints.iter().filter_map(|s| s.next_breakpoint(t)).reduce(f64::min)
     }
 
     fn after_step(&mut self, t: f64, x: &StateVector) -> Flow {

@@ -73,6 +73,19 @@ pub trait Driver {
     /// held, or at each stage time otherwise. Must not allocate (it runs in the hot loop).
     fn inputs(&self, t: f64, x: &StateVector) -> Inputs;
 
+    /// The inputs' left limit at `t` (just before `t`): used for the stages after the first of
+    /// a step, so that a switch scheduled exactly at the step's end takes effect in the next
+    /// step. The default is [`Driver::inputs`] (inputs without steps).
+    fn inputs_before(&self, t: f64, x: &StateVector) -> Inputs {
+        self.inputs(t, x)
+    }
+
+    /// The first input discontinuity (a step, or a kink of a ramp) strictly after `t`: the
+    /// runner ends a step there, so no step straddles it and the method keeps its order.
+    fn next_breakpoint(&self, _t: f64) -> Option<f64> {
+        None
+    }
+
     /// Discrete update after each completed step (manoeuvre phases, metrics).
     fn after_step(&mut self, _t: f64, _x: &StateVector) -> Flow {
         Flow::Continue
@@ -107,6 +120,12 @@ impl<D: Driver + ?Sized> Driver for Box<D> {
     }
     fn inputs(&self, t: f64, x: &StateVector) -> Inputs {
         (**self).inputs(t, x)
+    }
+    fn inputs_before(&self, t: f64, x: &StateVector) -> Inputs {
+        (**self).inputs_before(t, x)
+    }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        (**self).next_breakpoint(t)
     }
     fn after_step(&mut self, t: f64, x: &StateVector) -> Flow {
         (**self).after_step(t, x)
@@ -251,7 +270,13 @@ fn advance<D: Driver>(
             let u = driver.inputs(t, x);
             vehicle.step(tableau, t, h, x, |_, _| u)
         }
-        InputTiming::Stage => vehicle.step(tableau, t, h, x, |ts, xs| driver.inputs(ts, xs)),
+        InputTiming::Stage => vehicle.step(tableau, t, h, x, |ts, xs| {
+            if ts > t {
+                driver.inputs_before(ts, xs)
+            } else {
+                driver.inputs(ts, xs)
+            }
+        }),
     }
 }
 
@@ -259,9 +284,10 @@ fn advance<D: Driver>(
 /// `observer`. Between steps, in this order: event location (if the driver watches one),
 /// divergence check, [`Driver::after_step`], observation.
 ///
-/// Time is t_k = k·h (not accumulated). An event inside step k splits it at the located time
-/// t_e: the state is advanced to t_e, [`Driver::on_event`] runs, and the step is completed
-/// from t_e to t_{k+1}, so the time grid and the output rows stay on multiples of h.
+/// Time is t_k = t0 + k·h (not accumulated). An event inside step k splits it at the located
+/// time t_e: the state is advanced to t_e, [`Driver::on_event`] runs, and the step is completed
+/// from t_e to t_{k+1}; an input breakpoint inside a step ([`Driver::next_breakpoint`]) splits it
+/// the same way. The time grid and the output rows stay on multiples of h.
 pub fn simulate<D: Driver, O: Observer>(
     vehicle: &Vehicle,
     settings: &RunSettings,
@@ -301,18 +327,26 @@ pub fn simulate<D: Driver, O: Observer>(
         let mut flow = Flow::Continue;
         // The step, split at each located event (a few splits at most in practice).
         loop {
-            let h = t_end - t;
+            // End this (sub)step at the next input breakpoint inside it, if any.
+            let target = match driver.next_breakpoint(t) {
+                Some(tb) if tb < t_end - EVENT_TOLERANCE_S => tb,
+                _ => t_end,
+            };
+            let h = target - t;
             let next = advance(vehicle, &tableau, timing, t, h, &x, driver);
             if !next.iter().all(|v| v.is_finite()) {
-                return Err(diverged(t_end, t, &x).into());
+                return Err(diverged(target, t, &x).into());
             }
-            let crossed = match (driver.event(t, &x), driver.event(t_end, &next)) {
+            let crossed = match (driver.event(t, &x), driver.event(target, &next)) {
                 (Some(g0), Some(g1)) => g0 < 0.0 && g1 >= 0.0,
                 _ => false,
             };
             if !crossed {
                 x = next;
-                t = t_end;
+                t = target;
+                if target < t_end {
+                    continue;
+                }
                 break;
             }
             // Bisect on the step size: g(t + lo) < 0 <= g(t + hi).

@@ -30,6 +30,11 @@ where
         Self { t_s, y }
     }
 
+    /// The first breakpoint strictly after `t` (a kink of the piecewise-linear function).
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.t_s.get(self.t_s.partition_point(|&ti| ti <= t)).copied()
+    }
+
     /// The value at time `t`.
     #[inline]
     pub fn at(&self, t: f64) -> T {
@@ -70,16 +75,37 @@ impl ActuatorSchedule {
     /// Writes the commands at time `t` into `inputs` (unscheduled actuators stay at zero).
     #[inline]
     pub fn apply(&self, t: f64, inputs: &mut Inputs) {
+        self.apply_with(inputs, |s| s.at(t));
+    }
+
+    /// [`ActuatorSchedule::apply`] with the signals' left limits at `t` ([`Signal::before`]).
+    #[inline]
+    pub fn apply_before(&self, t: f64, inputs: &mut Inputs) {
+        self.apply_with(inputs, |s| s.before(t));
+    }
+
+    #[inline]
+    fn apply_with(&self, inputs: &mut Inputs, value: impl Fn(&Signal) -> f64) {
         for (u, s) in inputs.surfaces_rad.iter_mut().zip(&self.surfaces_rad) {
             if let Some(s) = s {
-                *u = s.at(t);
+                *u = value(s);
             }
         }
         for (u, s) in inputs.thrusters_v.iter_mut().zip(&self.thrusters_v) {
             if let Some(s) = s {
-                *u = s.at(t);
+                *u = value(s);
             }
         }
+    }
+
+    /// The first breakpoint of any signal strictly after `t`.
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.surfaces_rad
+            .iter()
+            .chain(&self.thrusters_v)
+            .flatten()
+            .filter_map(|s| s.next_breakpoint(t))
+            .reduce(f64::min)
     }
 }
 
@@ -116,7 +142,37 @@ impl Schedule {
     }
 }
 
+impl Schedule {
+    fn wrench_inputs(&self, t: f64) -> Inputs {
+        let w = self.wrench_at(t);
+        match self.frame {
+            WrenchFrame::Body => Inputs {
+                wrench_b: w,
+                ..Inputs::default()
+            },
+            WrenchFrame::Ned => Inputs {
+                wrench_n: w,
+                ..Inputs::default()
+            },
+        }
+    }
+}
+
 impl Driver for Schedule {
+    fn inputs_before(&self, t: f64, _x: &StateVector) -> Inputs {
+        let mut u = self.wrench_inputs(t);
+        self.actuators.apply_before(t, &mut u);
+        u
+    }
+
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        let w = self.wrench.as_ref().and_then(|w| w.next_breakpoint(t));
+        match (w, self.actuators.next_breakpoint(t)) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
     fn inputs(&self, t: f64, _x: &StateVector) -> Inputs {
         let w = self.wrench_at(t);
         let mut u = match self.frame {

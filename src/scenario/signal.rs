@@ -61,6 +61,27 @@ impl Signal {
         }
     }
 
+    /// The left limit at `t`: the value just before `t`. It differs from [`Signal::at`] only
+    /// for a step exactly at a breakpoint (`Step` at t_i gives y_{i-1}). Stages inside an
+    /// integration step use it, so a switch at the end of a step acts from the next step on.
+    #[inline]
+    pub fn before(&self, t: f64) -> f64 {
+        match self {
+            Signal::Step(b) => b.t_s.partition_point(|&ti| ti < t).checked_sub(1).map_or(b.y[0], |i| b.y[i]),
+            _ => self.at(t),
+        }
+    }
+
+    /// The first breakpoint strictly after `t` (a step or a kink), where an integration step
+    /// should end so that it does not straddle it; `None` for a constant or after the last.
+    #[inline]
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        match self {
+            Signal::Constant(_) => None,
+            Signal::Step(b) | Signal::Linear(b) => b.t_s.get(b.t_s.partition_point(|&ti| ti <= t)).copied(),
+        }
+    }
+
     /// The same signal with every value multiplied by `k` (unit conversion).
     pub fn scaled(&self, k: f64) -> Self {
         match self {
@@ -97,5 +118,13 @@ mod tests {
         assert_eq!(st.scaled(2.0).at(10.0), 60.0);
         assert!(Breakpoints::new(&[[1.0, 0.0], [1.0, 1.0]]).is_none());
         assert!(Breakpoints::new(&[]).is_none());
+        // Left limits and breakpoints.
+        assert_eq!(st.before(10.0), 0.0);
+        assert_eq!(st.before(10.000001), 30.0);
+        assert_eq!(lin.before(2.0), 5.0);
+        assert_eq!(st.next_breakpoint(5.0), Some(10.0));
+        assert_eq!(st.next_breakpoint(10.0), Some(20.0));
+        assert_eq!(st.next_breakpoint(25.0), None);
+        assert_eq!(Signal::Constant(1.0).next_breakpoint(0.0), None);
     }
 }

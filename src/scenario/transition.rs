@@ -294,6 +294,34 @@ impl Driver for Transition {
         }
     }
 
+    fn inputs_before(&self, t: f64, x: &StateVector) -> Inputs {
+        match &self.phase().kind {
+            PhaseKind::Underwater(act) => {
+                let mut u = Inputs {
+                    medium: self.medium,
+                    ..Inputs::default()
+                };
+                act.apply_before(t, &mut u);
+                u
+            }
+            PhaseKind::Flight(f) => {
+                let mut u = f.inputs_before(t, x);
+                u.rotors_on = self.arms == Arms::Extended;
+                u.medium = self.medium;
+                u
+            }
+            PhaseKind::Surface { .. } => self.inputs(t, x),
+        }
+    }
+
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        match &self.phase().kind {
+            PhaseKind::Underwater(act) => act.next_breakpoint(t),
+            PhaseKind::Flight(f) => f.next_breakpoint(t),
+            PhaseKind::Surface { .. } => None,
+        }
+    }
+
     fn event(&self, t: f64, x: &StateVector) -> Option<f64> {
         match self.phase().until {
             Until::Surface => Some(-x[2]),

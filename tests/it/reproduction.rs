@@ -94,11 +94,10 @@ fn integrator_choice_moves_the_paper_figures_little() {
     // move by less than 1e-6 of the paper's precision.
     assert!(worst_diameter < 1e-8, "{worst_diameter}");
     assert!(rev <= 1e-9, "{rev}");
-    // The saved run's flap steps (at 10, 20, 40 s, on the step grid) are seen by RK4's last
-    // stage (c = 1, at the step's end) one step early with weight 1/6, and never by BS3's
-    // (c = 0.5, 0.75): the crossing moves by about 26 ms, the maximum depth by 0.3 mm. This is
-    // input sampling, not accuracy; the bounds keep it at that size.
-    assert!(depth < 1e-3 && cross < 0.05, "{depth} {cross}");
+    // The saved run's flap steps sit on the step grid (10, 20, 40 s); stages inside a step see
+    // the inputs' left limits, so RK4's last stage (c = 1) does not see a switch early: the two
+    // methods agree to 2.5e-9 m in depth and 7e-8 s in the crossing.
+    assert!(depth < 1e-6 && cross < 1e-5, "{depth} {cross}");
 }
 
 /// The as-published vehicle with some of the corrected vehicle's sections swapped in.

@@ -103,11 +103,18 @@ behaviour = "BEHAVIOUR"
 
 #[test]
 fn surface_crossing_time_does_not_depend_on_dt() {
+    // With a thrust ramp and a flap step, inputs at stage times: the runner ends steps at the
+    // inputs' breakpoints and uses their left limits inside a step, so neither straddles a step.
     let crossing = |dt: f64| {
         let text = UP_AND_OUT
             .replace("DT", &dt.to_string())
             .replace("PITCH", "0.0")
-            .replace("BEHAVIOUR", "hold");
+            .replace("BEHAVIOUR", "hold")
+            .replace("integrator = \"rk4\"", "integrator = \"rk4\"\ninput_timing = \"stage\"")
+            .replace(
+                "thruster_v.main = { value = 12.0 }",
+                "thruster_v.main = { points = [[0.0, 0.0], [3.05, 12.0]] }",
+            );
         let (_d, sc) = scenario_text(&text);
         event_time(&sc.simulate_all().remove(0).unwrap(), "end underwater-0")
     };
@@ -116,7 +123,8 @@ fn surface_crossing_time_does_not_depend_on_dt() {
         .map(|&dt| crossing(dt))
         .collect();
     // Located to 1e-10 s in each step; RK4's global error at dt = 0.01 moves the crossing by
-    // far less than the 1e-6 s the issue asks.
+    // ~3e-7 s, below the 1e-6 s asked. (Held inputs would sample the ramp once per step: an
+    // O(dt) shift of ~1 ms.)
     for t in &times[1..] {
         assert!((t - times[0]).abs() < 1e-6, "{times:?}");
     }
