@@ -9,6 +9,7 @@ use crate::math::{Extrapolation, Table, XColumn};
 use nalgebra::{Unit, Vector3};
 use serde::Deserialize;
 use std::f64::consts::PI;
+use std::path::PathBuf;
 
 fn clamp_policy() -> Extrapolation {
     Extrapolation::Clamp
@@ -114,6 +115,20 @@ fn check_names<'a>(
     Ok(())
 }
 
+/// Resolves a table path written in the vehicle file and checks that the file exists, so that
+/// a wrong path is reported against the key that names it (the file's own errors name the file).
+pub(super) fn table_path(src: &Source, key: &str, p: &str) -> Result<PathBuf, ConfigError> {
+    let path = src.resolve(p);
+    if !path.is_file() {
+        return Err(src.invalid(
+            key,
+            "the path of an existing table file (relative to the vehicle file)",
+            format!("{p:?} (looked for {})", path.display()),
+        ));
+    }
+    Ok(path)
+}
+
 fn unit(src: &Source, key: &str, v: [f64; 3]) -> Result<Unit<Vector3<f64>>, ConfigError> {
     let v = Vector3::from(v);
     if v.norm() < 1e-9 {
@@ -153,7 +168,7 @@ pub(super) fn build_surfaces(
             ));
         }
         let table = Table::from_csv(
-            &src.resolve(&c.coefficients),
+            &table_path(src, &key("coefficients"), &c.coefficients)?,
             &[
                 XColumn {
                     name: "alpha_deg",
@@ -229,7 +244,7 @@ pub(super) fn build_thrusters(
             return Err(src.invalid(&key("time_constant_s"), ">= 0", c.time_constant_s));
         }
         let table = Table::from_csv(
-            &src.resolve(&c.table),
+            &table_path(src, &key("table"), &c.table)?,
             &[XColumn {
                 name: "voltage_v",
                 to_si: 1.0,
@@ -346,13 +361,13 @@ pub(super) fn build_rotors(src: &Source, cfgs: &[RotorConfig]) -> Result<Vec<Rot
             }
             (None, None, Some(t), Some(q)) => RotorCurve::Tables {
                 thrust: Box::new(Table::from_csv(
-                    &src.resolve(t),
+                    &table_path(src, &key("thrust_table"), t)?,
                     &speed,
                     &["thrust_n"],
                     c.extrapolation,
                 )?),
                 torque: Box::new(Table::from_csv(
-                    &src.resolve(q),
+                    &table_path(src, &key("torque_table"), q)?,
                     &speed,
                     &["torque_n_m"],
                     c.extrapolation,

@@ -153,7 +153,11 @@ impl CascadeConfig {
 impl DirectConfig {
     pub(crate) fn throttle_table(&self, src: &Source) -> Result<Table, ConfigError> {
         Table::from_csv(
-            &src.resolve(&self.throttle_curve),
+            &super::actuators::table_path(
+                src,
+                "aerial.autopilot.throttle_curve",
+                &self.throttle_curve,
+            )?,
             &[XColumn {
                 name: "throttle_pct",
                 to_si: 1.0,

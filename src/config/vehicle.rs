@@ -411,7 +411,8 @@ impl VehicleConfig {
                     ));
                 }
                 let options = crate::estimate::FitOptions::default();
-                crate::estimate::fit_file(&src.resolve(table), &options)?.damping()
+                let path = super::actuators::table_path(src, "damping.cfd_table", table)?;
+                crate::estimate::fit_file(&path, &options)?.damping()
             }
             None => Damping::asymmetric(
                 d.linear_si.0,
@@ -533,8 +534,20 @@ impl VehicleConfig {
             Matrix6::from_diagonal(&a.drag_quadratic_si.into()),
         );
         let restoring = Restoring::new(weight, 0.0, r_g, r_g);
-        let hull = Hull::new(rigid, AddedMass::zero(), drag, restoring)
-            .expect("M_RB with mass > 0 and SPD inertia is positive definite");
+        // Positive definite in exact arithmetic, but with a CG far from o_b the parallel-axis
+        // terms m S(r_g)² swamp I_g and the factorisation fails in floating point.
+        let hull = Hull::new(rigid, AddedMass::zero(), drag, restoring).map_err(|e| match e {
+            HullError::MassMatrixNotPositiveDefinite => src.invalid(
+                if a.cg_m.is_some() {
+                    "aerial.cg_m"
+                } else {
+                    "rigid_body.cg_m"
+                },
+                "close enough to the body origin that M_RB in air is positive definite \
+                 in floating point (m S(r_g)^2 swamps the inertia)",
+                format!("{:?} with mass {mass} kg", r_g.as_slice()),
+            ),
+        })?;
         Ok(crate::vehicle::Aerial::new(hull, rotors))
     }
 }

@@ -182,6 +182,9 @@ impl Table {
             y_idx.push(i);
         }
         let mut xs = Vec::new();
+        // The previous x as written in the file, for messages: converting back from SI would
+        // show `29.999999999999996` for a `30` in degrees.
+        let mut prev_raw = f64::NAN;
         let mut cols: Vec<Vec<f64>> = vec![Vec::new(); y.len()];
         for rec in rdr.records() {
             let rec = rec.map_err(|e| {
@@ -201,21 +204,21 @@ impl Table {
                     )),
                 }
             };
-            let xv = parse(x_idx, x_col.name)? * x_col.to_si;
+            let raw = parse(x_idx, x_col.name)?;
+            let xv = raw * x_col.to_si;
             if let Some(&prev) = xs.last()
                 && xv <= prev
             {
                 return Err(err(
                     line,
                     format!(
-                        "column {}: must be strictly increasing, got {} after {}",
+                        "column {}: must be strictly increasing, got {raw} after {prev_raw}",
                         x_col.name,
-                        xv / x_col.to_si,
-                        prev / x_col.to_si
                     ),
                 ));
             }
             xs.push(xv);
+            prev_raw = raw;
             for (k, (&i, name)) in y_idx.iter().zip(y).enumerate() {
                 cols[k].push(parse(i, name)?);
             }
@@ -267,8 +270,11 @@ impl Table {
         let i = match self.uniform {
             Some((x0, inv_dx)) => {
                 let f = (x - x0) * inv_dx;
-                // `as usize` saturates negatives and NaN to 0; the min keeps the last segment.
-                (f.floor().max(0.0) as usize).min(n - 2)
+                // `as usize` truncates toward zero and saturates (negatives and NaN to 0), so
+                // for f ≥ 0 it is floor(f) and below 0 it gives 0 as clamping would: the same
+                // index as `f.floor().max(0.0)` without the call to `floor` (a libm call on
+                // x86-64 without SSE4.1). The min keeps the last segment.
+                (f as usize).min(n - 2)
             }
             None => self
                 .x
@@ -394,6 +400,15 @@ mod tests {
             .to_string();
         assert!(
             e.contains(":4: column alpha_deg: must be strictly increasing, got 5 after 10"),
+            "{e}"
+        );
+        // The values as written, not converted to SI and back (30° would read 29.999999999999996).
+        let f = write("alpha_deg,cl\n0,0\n45,1\n30,1\n");
+        let e = Table::from_csv(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.ends_with("must be strictly increasing, got 30 after 45"),
             "{e}"
         );
         let f = write("a,b\n0,1\n1,2\n");

@@ -101,6 +101,7 @@ pub(super) fn from_config(
             format!("{name:?}"),
         ));
     }
+    check_name_length(src, "name", &name, &format!("{} bytes", name.len()))?;
     let ctx = Ctx {
         src,
         vehicle: &vehicle,
@@ -285,8 +286,12 @@ pub(super) fn from_config(
                         d,
                     ));
                 }
+                let case_name = format!("{name}-rudder-{}deg", fmt_angle(d));
+                let key = format!("turning_circle.rudder_deg[{i}]");
+                let value = format!("{d:?} (case name of {} bytes)", case_name.len());
+                check_name_length(src, &key, &case_name, &value)?;
                 cases.push(Case {
-                    name: format!("{name}-rudder-{}deg", fmt_angle(d)),
+                    name: case_name,
                     parameters: json!({
                         "rudder_deg": d,
                         "thruster_v": ctx.first_thruster_v(&act),
@@ -516,6 +521,31 @@ fn transition_phases(
         t.min_dwell_s,
         rule,
     ))
+}
+
+/// The longest case name: its files (`.<case>.csv.partial-<pid>`, 24 bytes more at most, and
+/// `<case>.diverged.csv`) must fit the 255-byte file-name limit of common file systems.
+const MAX_CASE_NAME_BYTES: usize = 200;
+
+/// Rejects a case name too long to name its output files, before anything is written (else the
+/// sweep's other cases would be written and the run would fail with an I/O error).
+fn check_name_length(
+    src: &Source,
+    key: &str,
+    case_name: &str,
+    value: &str,
+) -> Result<(), ConfigError> {
+    if case_name.len() > MAX_CASE_NAME_BYTES {
+        return Err(src.invalid(
+            key,
+            format!(
+                "short enough that the case name fits a file name (at most \
+                 {MAX_CASE_NAME_BYTES} bytes)"
+            ),
+            value,
+        ));
+    }
+    Ok(())
 }
 
 /// `35` → "35", `-7.5` → "m7.5" (file-name friendly).
