@@ -4,9 +4,11 @@
 mod check;
 mod estimate;
 mod list;
+mod plot;
 mod progress;
 
 pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs};
+pub use plot::PlotArgs;
 
 use crate::Error;
 use crate::config::Overrides;
@@ -31,8 +33,9 @@ pub enum Command {
     ///
     /// The time series go to DIR/<case>.csv (first columns t_s, x_m, ..., zeta; see
     /// docs/output.md), the metrics to DIR/summary.json; files appear only when complete.
+    /// With --plot, the figures of `acutus plot DIR` follow.
     #[command(
-        after_help = "Examples:\n  acutus run data/scenarios/zigzag.toml\n  acutus run data/scenarios/turning-circle.toml -o out/tc --quiet\n  acutus run data/scenarios/icinco2019/zigzag.toml --vehicle data/vehicles/acutus/vehicle.toml\n  acutus run data/scenarios/hover.toml --dt=0.001\n\nExit codes: 0 success, 1 simulation failed (diverged), 2 bad input or I/O."
+        after_help = "Examples:\n  acutus run data/scenarios/zigzag.toml\n  acutus run data/scenarios/water-to-air.toml --plot\n  acutus run data/scenarios/turning-circle.toml -o out/tc --quiet\n  acutus run data/scenarios/icinco2019/zigzag.toml --vehicle data/vehicles/acutus/vehicle.toml\n  acutus run data/scenarios/hover.toml --dt=0.001\n\nExit codes: 0 success, 1 simulation failed (diverged), 2 bad input or I/O."
     )]
     Run(RunArgs),
     /// Validate a vehicle or scenario file and print derived quantities (total M, W - B,
@@ -49,6 +52,16 @@ pub enum Command {
         after_help = "Example:\n  acutus estimate damping data/vehicles/acutus/cfd/damping.csv -o damping.toml"
     )]
     Estimate(EstimateArgs),
+    /// Draw the figures of a finished run: DIR/plots/CASE-FIGURE.png and .svg, from
+    /// DIR/summary.json and the case CSVs.
+    ///
+    /// The figures depend on the scenario kind (zigzag: heading and rudder, track; turning
+    /// circle: steady diameter, tracks; transition: inputs, altitude, path, states; ...); see
+    /// docs/output.md.
+    #[command(
+        after_help = "Examples:\n  acutus run data/scenarios/zigzag.toml && acutus plot out/zigzag\n  acutus plot out/tc --quiet\n\nExit codes: 0 success, 2 missing or invalid summary.json or CSV, or I/O."
+    )]
+    Plot(PlotArgs),
     /// List the shipped vehicles and scenarios (from ./data, else the crate's data directory).
     #[command(after_help = "Example:\n  acutus list")]
     List(ListArgs),
@@ -84,6 +97,9 @@ pub struct RunArgs {
     /// Print nothing on success.
     #[arg(short, long)]
     pub quiet: bool,
+    /// After the run, draw its figures into DIR/plots (as `acutus plot DIR`).
+    #[arg(long)]
+    pub plot: bool,
 }
 
 /// Arguments of `acutus check`.
@@ -161,6 +177,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Run(a) => run_scenario(a, out),
         Command::Check(a) => check::check(&a.file, out),
         Command::Estimate(a) => estimate::estimate(a, out),
+        Command::Plot(a) => plot::plot(a, out),
         Command::List(a) => list::list(a.dir, out),
     }
 }
@@ -194,6 +211,12 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
             scenario.vehicle.name()
         )?;
         writeln!(out, "wrote {}", dir.display())?;
+    }
+    if a.plot {
+        let figures = plot::draw(&dir)?;
+        if !a.quiet {
+            plot::report(&dir, &figures, out)?;
+        }
     }
     Ok(())
 }

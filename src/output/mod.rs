@@ -1,8 +1,9 @@
 //! Output: files written under a temporary name and renamed into place on success, the
-//! streaming CSV recorder and the JSON summary.
+//! streaming CSV recorder, the JSON summary and the figures ([`plot`]).
 
 mod atomic;
 mod csv_recorder;
+pub mod plot;
 
 pub use atomic::PendingFile;
 pub use csv_recorder::{CsvRecorder, STATE_COLUMNS};

@@ -204,7 +204,10 @@ impl Driver for Flight {
     }
 
     fn next_breakpoint(&self, t: f64) -> Option<f64> {
-        self.setpoints.iter().filter_map(|s| s.next_breakpoint(t)).reduce(f64::min)
+        self.setpoints
+            .iter()
+            .filter_map(|s| s.next_breakpoint(t))
+            .reduce(f64::min)
     }
 
     fn after_step(&mut self, t: f64, x: &StateVector) -> Flow {

@@ -32,7 +32,9 @@ where
 
     /// The first breakpoint strictly after `t` (a kink of the piecewise-linear function).
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
-        self.t_s.get(self.t_s.partition_point(|&ti| ti <= t)).copied()
+        self.t_s
+            .get(self.t_s.partition_point(|&ti| ti <= t))
+            .copied()
     }
 
     /// The value at time `t`.

@@ -67,7 +67,11 @@ impl Signal {
     #[inline]
     pub fn before(&self, t: f64) -> f64 {
         match self {
-            Signal::Step(b) => b.t_s.partition_point(|&ti| ti < t).checked_sub(1).map_or(b.y[0], |i| b.y[i]),
+            Signal::Step(b) => b
+                .t_s
+                .partition_point(|&ti| ti < t)
+                .checked_sub(1)
+                .map_or(b.y[0], |i| b.y[i]),
             _ => self.at(t),
         }
     }
@@ -78,7 +82,9 @@ impl Signal {
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
         match self {
             Signal::Constant(_) => None,
-            Signal::Step(b) | Signal::Linear(b) => b.t_s.get(b.t_s.partition_point(|&ti| ti <= t)).copied(),
+            Signal::Step(b) | Signal::Linear(b) => {
+                b.t_s.get(b.t_s.partition_point(|&ti| ti <= t)).copied()
+            }
         }
     }
 

@@ -4,12 +4,16 @@
 
 mod aerial;
 mod analytic;
+mod bad_inputs;
 mod blend;
 mod cli;
+mod determinism;
+mod examples;
 mod integrators;
 mod invariants;
+mod no_panic;
+mod plots;
 mod reproduction;
 mod transition;
 mod validation;
 mod vehicles;
-mod examples;

@@ -110,7 +110,10 @@ fn surface_crossing_time_does_not_depend_on_dt() {
             .replace("DT", &dt.to_string())
             .replace("PITCH", "0.0")
             .replace("BEHAVIOUR", "hold")
-            .replace("integrator = \"rk4\"", "integrator = \"rk4\"\ninput_timing = \"stage\"")
+            .replace(
+                "integrator = \"rk4\"",
+                "integrator = \"rk4\"\ninput_timing = \"stage\"",
+            )
             .replace(
                 "thruster_v.main = { value = 12.0 }",
                 "thruster_v.main = { points = [[0.0, 0.0], [3.05, 12.0]] }",

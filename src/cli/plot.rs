@@ -1,0 +1,43 @@
+//! `acutus plot DIR`: the figures of a finished run, drawn from its summary.json and CSVs.
+
+use super::CliError;
+use crate::output::plot::{WrittenFigure, plot_dir};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `acutus plot`.
+#[derive(Debug, clap::Args)]
+pub struct PlotArgs {
+    /// Output directory of `acutus run` (holding summary.json and the case CSVs).
+    pub dir: PathBuf,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+pub(super) fn plot(a: PlotArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let figures = draw(&a.dir)?;
+    if !a.quiet {
+        report(&a.dir, &figures, out)?;
+    }
+    Ok(())
+}
+
+/// Draws the figures of the run in `dir` into `dir/plots`.
+pub(super) fn draw(dir: &Path) -> Result<Vec<WrittenFigure>, CliError> {
+    plot_dir(dir).map_err(|e| CliError::Acutus(e.into()))
+}
+
+/// The one line printed after plotting.
+pub(super) fn report(
+    dir: &Path,
+    figures: &[WrittenFigure],
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "wrote {} figure(s) as PNG and SVG to {}",
+        figures.len(),
+        dir.join("plots").display()
+    )
+}

@@ -1,0 +1,399 @@
+//! Figures through the built binary: `acutus run --plot` and `acutus plot DIR` write PNG and
+//! SVG files that are valid, carry their title, axis labels and legend, and hold one line per
+//! expected series.
+
+use std::ffi::OsStr;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn acutus<I, S>(args: I) -> Output
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    Command::new(env!("CARGO_BIN_EXE_acutus"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("the acutus binary runs")
+}
+
+fn assert_ok(o: &Output) {
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Runs `scenario` into a fresh temporary directory with `--plot`.
+fn run_with_plot(scenario: &str) -> (tempfile::TempDir, Output) {
+    let dir = tempfile::tempdir().unwrap();
+    let o = acutus([
+        OsStr::new("run"),
+        OsStr::new(scenario),
+        OsStr::new("-o"),
+        dir.path().as_os_str(),
+        OsStr::new("--plot"),
+    ]);
+    assert_ok(&o);
+    (dir, o)
+}
+
+/// Width and height from the IHDR chunk, after checking the PNG signature.
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(
+        bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
+        "{}: no PNG signature",
+        path.display()
+    );
+    assert_eq!(
+        &bytes[12..16],
+        b"IHDR",
+        "{}: IHDR is not first",
+        path.display()
+    );
+    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
+    let (w, h) = (be(16), be(20));
+    assert!(w > 0 && h > 0, "{}: {w} x {h}", path.display());
+    (w, h)
+}
+
+fn read_svg(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(text.contains("<svg"), "{}: no <svg", path.display());
+    assert!(
+        text.trim_end().ends_with("</svg>"),
+        "{}: not closed",
+        path.display()
+    );
+    text
+}
+
+/// The `<polyline` tags of an SVG, each as (style attributes, points).
+fn polylines(svg: &str) -> Vec<(&str, Vec<(i32, i32)>)> {
+    svg.match_indices("<polyline")
+        .map(|(i, _)| {
+            let tag = &svg[i..i + svg[i..].find("/>").unwrap()];
+            let at = tag.find("points=\"").unwrap();
+            let list = &tag[at + "points=\"".len()..];
+            let list = &list[..list.find('"').unwrap()];
+            let points = list
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect();
+            (&tag[..at], points)
+        })
+        .collect()
+}
+
+/// The data lines of a chart, in drawing order. plotters writes each line series as one
+/// `<polyline>`, and its legend sample as another: a horizontal 24 px stroke in the same
+/// style. Axes, ticks and grids are polylines too, in styles no legend sample has. So in
+/// every style with legend samples there are as many lines as samples (the panels of a
+/// figure reuse the colours).
+fn series_polylines(svg: &str) -> Vec<Vec<(i32, i32)>> {
+    let all = polylines(svg);
+    let is_sample = |p: &[(i32, i32)]| p.len() == 2 && p[0].1 == p[1].1 && p[1].0 - p[0].0 == 24;
+    let mut styles: Vec<&str> = all
+        .iter()
+        .filter(|(_, p)| is_sample(p))
+        .map(|(s, _)| *s)
+        .collect();
+    styles.sort();
+    styles.dedup();
+    for style in &styles {
+        let (samples, lines): (Vec<_>, Vec<_>) = all
+            .iter()
+            .filter(|(s, _)| s == style)
+            .partition(|(_, p)| is_sample(p));
+        assert_eq!(
+            samples.len(),
+            lines.len(),
+            "legend samples and lines in the style {style}"
+        );
+    }
+    all.into_iter()
+        .filter(|(s, p)| styles.contains(s) && !is_sample(p))
+        .map(|(_, p)| p)
+        .collect()
+}
+
+/// One figure's expectations: its texts (title, axis labels, legend labels) and the number
+/// of line series.
+struct Expect<'a> {
+    figure: &'a str,
+    texts: &'a [&'a str],
+    series: usize,
+}
+
+fn check_figures(plots: &Path, case: &str, expected: &[Expect<'_>]) {
+    let mut names: Vec<String> = std::fs::read_dir(plots)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert!(
+        names.iter().all(|n| !n.contains(".partial")),
+        "temporary files left: {names:?}"
+    );
+    for e in expected {
+        let stem = format!("{case}-{}", e.figure);
+        let png: PathBuf = plots.join(format!("{stem}.png"));
+        let svg_path = plots.join(format!("{stem}.svg"));
+        assert!(
+            png.is_file() && svg_path.is_file(),
+            "{stem}: missing in {names:?}"
+        );
+        let (w, h) = png_size(&png);
+        let svg = read_svg(&svg_path);
+        assert!(
+            svg.contains(&format!(r#"width="{w}" height="{h}""#)),
+            "{stem}: the SVG and the PNG differ in size ({w} x {h})"
+        );
+        for t in e.texts {
+            assert!(svg.contains(t), "{stem}.svg lacks the text {t:?}");
+        }
+        let lines = series_polylines(&svg);
+        assert_eq!(lines.len(), e.series, "{stem}.svg: line series");
+    }
+}
+
+#[test]
+fn zigzag_run_with_plot_writes_heading_and_track() {
+    let (dir, o) = run_with_plot("data/scenarios/icinco2019/zigzag.toml");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("wrote 2 figure(s) as PNG and SVG"),
+        "stdout: {stdout}"
+    );
+    let plots = dir.path().join("plots");
+    check_figures(
+        &plots,
+        "zigzag-icinco2019",
+        &[
+            Expect {
+                figure: "heading",
+                texts: &[
+                    "zigzag-icinco2019: heading and rudder",
+                    "time t (s)",
+                    "heading ψ, deflection δ (deg)",
+                    "heading ψ",
+                    "rudder δ",
+                ],
+                series: 2,
+            },
+            Expect {
+                figure: "track",
+                texts: &[
+                    "zigzag-icinco2019: track seen from above",
+                    "east y (m)",
+                    "north x (m)",
+                ],
+                series: 1,
+            },
+        ],
+    );
+    // 10 001 rows are thinned to at most 5000 points per line.
+    let svg = read_svg(&plots.join("zigzag-icinco2019-heading.svg"));
+    let heading = series_polylines(&svg)[0].len();
+    assert!((4000..=5000).contains(&heading), "{heading} points");
+}
+
+#[test]
+fn water_to_air_run_with_plot_writes_the_transition_figures() {
+    let (dir, _) = run_with_plot("data/scenarios/water-to-air.toml");
+    let in_air = "in air (ζ ≥ 0.5)";
+    check_figures(
+        &dir.path().join("plots"),
+        "water-to-air",
+        &[
+            Expect {
+                figure: "inputs",
+                texts: &[
+                    "water-to-air: inputs",
+                    "thruster voltage V (V)",
+                    "deflection δ (deg)",
+                    "rotor speed ω (rpm)",
+                    "main V",
+                    // The two flaps move together: one line for both.
+                    "flap left = flap right δ",
+                    "front left ω",
+                    "back right ω",
+                    in_air,
+                ],
+                // main; the flaps; four rotors
+                series: 6,
+            },
+            Expect {
+                figure: "altitude",
+                texts: &[
+                    "water-to-air: altitude and medium",
+                    "altitude −z (m, up)",
+                    "medium ζ (1 air, 0 water)",
+                    "final altitude reference (climb)",
+                    "water surface z = 0",
+                ],
+                // altitude, its final reference, the surface, ζ
+                series: 4,
+            },
+            Expect {
+                figure: "path",
+                texts: &[
+                    "water-to-air: path in the x-z plane",
+                    "north x (m)",
+                    "altitude −z (m, up)",
+                ],
+                // the path and the surface
+                series: 2,
+            },
+            Expect {
+                figure: "states",
+                texts: &[
+                    "water-to-air: position and pitch",
+                    "north x (m)",
+                    "depth z (m, down)",
+                    "pitch θ (deg)",
+                    in_air,
+                ],
+                series: 3,
+            },
+        ],
+    );
+}
+
+#[test]
+fn hover_run_with_plot_writes_altitude_attitude_and_rotors() {
+    let (dir, _) = run_with_plot("data/scenarios/hover.toml");
+    check_figures(
+        &dir.path().join("plots"),
+        "hover",
+        &[
+            Expect {
+                figure: "altitude",
+                texts: &[
+                    "hover: altitude",
+                    "altitude reference",
+                    "altitude −z (m, up)",
+                ],
+                series: 2,
+            },
+            Expect {
+                figure: "attitude",
+                texts: &[
+                    "roll φ (deg)",
+                    "pitch θ (deg)",
+                    "yaw ψ (deg)",
+                    "pitch reference",
+                ],
+                series: 6,
+            },
+            Expect {
+                figure: "rotors",
+                texts: &["rotor speed ω (rpm)", "front right ω"],
+                series: 4,
+            },
+        ],
+    );
+}
+
+#[test]
+fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/icinco2019/turning-circle.toml"),
+        OsStr::new("-o"),
+        dir.path().as_os_str(),
+        OsStr::new("-q"),
+    ]);
+    assert_ok(&o);
+    assert!(!dir.path().join("plots").exists(), "plots without --plot");
+    let o = acutus([OsStr::new("plot"), dir.path().as_os_str()]);
+    assert_ok(&o);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    let cases = summary["cases"].as_array().unwrap();
+    let with_diameter = cases
+        .iter()
+        .filter(|c| c["metrics"]["steady_turning_diameter_m"].is_number())
+        .count();
+    // The as-published vehicle does not complete a steady turn at 5 deg in 300 s.
+    assert!(with_diameter < cases.len() && with_diameter > 0);
+    let plots = dir.path().join("plots");
+    let name = "turning-circle-icinco2019";
+    check_figures(
+        &plots,
+        name,
+        &[
+            Expect {
+                figure: "diameter",
+                texts: &["rudder angle δ (deg)", "steady turning diameter (m)"],
+                series: 1,
+            },
+            Expect {
+                figure: "tracks",
+                texts: &["δ = 5 deg", "δ = 35 deg", "east y (m)", "north x (m)"],
+                series: cases.len(),
+            },
+            Expect {
+                figure: "depth",
+                texts: &["north x (m)", "depth z (m, down)"],
+                series: cases.len(),
+            },
+            Expect {
+                figure: "3d",
+                texts: &["east y (m)", "north x (m)", "depth z (m, down)"],
+                series: cases.len(),
+            },
+        ],
+    );
+    let svg = read_svg(&plots.join(format!("{name}-diameter.svg")));
+    assert_eq!(
+        svg.matches("<circle").count(),
+        with_diameter,
+        "one marker per diameter"
+    );
+}
+
+#[test]
+fn plot_without_summary_exits_2_naming_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = acutus([OsStr::new("plot"), dir.path().as_os_str()]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let summary = dir.path().join("summary.json");
+    assert!(
+        stderr.contains(&format!("error: {}: cannot read", summary.display())),
+        "stderr: {stderr}"
+    );
+    assert!(!dir.path().join("plots").exists(), "nothing is written");
+}
+
+#[test]
+fn plot_names_a_csv_that_lacks_a_column() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("summary.json"),
+        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("s.csv"), "t_s,x_m\n0.0,0.0\n").unwrap();
+    let o = acutus([OsStr::new("plot"), dir.path().as_os_str()]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("s.csv: cannot read as a time series") && stderr.contains("no column y_m"),
+        "stderr: {stderr}"
+    );
+}
