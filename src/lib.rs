@@ -77,6 +77,7 @@ pub mod hydro;
 pub mod integrator;
 pub mod math;
 pub mod output;
+pub mod reproduce;
 pub mod rigid_body;
 pub mod scenario;
 pub mod vehicle;

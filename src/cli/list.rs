@@ -31,15 +31,18 @@ fn field(t: &toml::Table, key: &str) -> String {
         .to_string()
 }
 
+/// `./data` when it holds vehicles, else the crate's data directory.
+pub fn default_data_dir() -> PathBuf {
+    let local = PathBuf::from("data");
+    if local.join("vehicles").is_dir() {
+        local
+    } else {
+        crate_data_dir()
+    }
+}
+
 pub(super) fn list(dir: Option<PathBuf>, out: &mut dyn Write) -> Result<(), CliError> {
-    let dir = dir.unwrap_or_else(|| {
-        let local = PathBuf::from("data");
-        if local.join("vehicles").is_dir() {
-            local
-        } else {
-            crate_data_dir()
-        }
-    });
+    let dir = dir.unwrap_or_else(default_data_dir);
     let mut files = Vec::new();
     toml_files(&dir, &mut files);
     let (mut vehicles, mut scenarios) = (Vec::new(), Vec::new());

@@ -62,6 +62,10 @@ pub enum Command {
         after_help = "Examples:\n  acutus run data/scenarios/zigzag.toml && acutus plot out/zigzag\n  acutus plot out/tc --quiet\n\nExit codes: 0 success, 2 missing or invalid summary.json or CSV, or I/O."
     )]
     Plot(PlotArgs),
+    /// Reproduce every figure of the paper (Fig. 6-10) on both vehicle configurations, with the
+    /// figures, the CSVs and a Markdown report beside the paper's numbers (report.md).
+    #[command(after_help = "Example:\n  acutus reproduce -o out/reproduce")]
+    Reproduce(ReproduceArgs),
     /// List the shipped vehicles and scenarios (from ./data, else the crate's data directory).
     #[command(after_help = "Example:\n  acutus list")]
     List(ListArgs),
@@ -71,6 +75,18 @@ pub enum Command {
 /// data directory.
 pub fn default_vehicle_path() -> PathBuf {
     list::crate_data_dir().join("vehicles/acutus/vehicle.toml")
+}
+
+/// Arguments of `acutus reproduce`.
+#[derive(Debug, clap::Args)]
+pub struct ReproduceArgs {
+    /// Output directory (default: out/reproduce).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// The data directory with the vehicles and scenarios (default: ./data if present, else
+    /// the crate's).
+    #[arg(long)]
+    pub data: Option<PathBuf>,
 }
 
 /// Arguments of `acutus list`.
@@ -179,6 +195,13 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Estimate(a) => estimate::estimate(a, out),
         Command::Plot(a) => plot::plot(a, out),
         Command::List(a) => list::list(a.dir, out),
+        Command::Reproduce(a) => {
+            let data = a.data.unwrap_or_else(list::default_data_dir);
+            let dir = a.output.unwrap_or_else(|| PathBuf::from("out/reproduce"));
+            let report = crate::reproduce::reproduce(&data, &dir)?;
+            writeln!(out, "wrote {}", report.display())?;
+            Ok(())
+        }
     }
 }
 

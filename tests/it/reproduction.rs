@@ -4,10 +4,9 @@
 //! tables that `docs/reproduction.md` quotes.
 
 use super::validation::{run, run_with};
-use acutus::config::{Overrides, Source, VehicleConfig};
+use acutus::config::Overrides;
 use acutus::integrator::Method;
 use acutus::scenario::CaseResult;
-use acutus::vehicle::Vehicle;
 use std::path::{Path, PathBuf};
 
 fn data(rel: &str) -> PathBuf {
@@ -100,140 +99,81 @@ fn integrator_choice_moves_the_paper_figures_little() {
     assert!(depth < 1e-6 && cross < 1e-5, "{depth} {cross}");
 }
 
-/// The as-published vehicle with some of the corrected vehicle's sections swapped in.
-fn variant(apply: &[&str]) -> Vehicle {
-    let (mut v, src) =
-        VehicleConfig::load(&data("vehicles/acutus-icinco2019/vehicle.toml")).unwrap();
-    let (c, _) = VehicleConfig::load(&data("vehicles/acutus/vehicle.toml")).unwrap();
-    let abs = |rel: &str| data("vehicles/acutus").join(rel).display().to_string();
-    for what in apply {
-        match *what {
-            "alpha_units" => {
-                for s in &mut v.control_surface {
-                    s.coefficients = abs("tables/cl_cd.csv");
-                    s.extrapolation = acutus::math::Extrapolation::Clamp;
-                }
-            }
-            "coriolis" => {
-                v.rigid_body.coriolis = true;
-                v.added_mass.coriolis = true;
-            }
-            "mass" => {
-                v.rigid_body.mass_kg = c.rigid_body.mass_kg;
-                v.rigid_body.inertia_kg_m2 = c.rigid_body.inertia_kg_m2;
-                v.restoring.weight_n = c.restoring.weight_n;
-                v.restoring.buoyancy_n = c.restoring.buoyancy_n;
-            }
-            "damping" => {
-                v.damping = c.damping.clone();
-                v.damping.cfd_table = Some(abs("cfd/damping.csv"));
-            }
-            "surfaces" => {
-                // Rudder at the tail, centres of pressure at the quarter chord turning with the
-                // plate, ω × r, limits: every control-surface key but the coefficient table.
-                let tables: Vec<(String, acutus::math::Extrapolation)> = v
-                    .control_surface
-                    .iter()
-                    .map(|s| (s.coefficients.clone(), s.extrapolation))
-                    .collect();
-                v.control_surface = c.control_surface.clone();
-                for (s, (t, e)) in v.control_surface.iter_mut().zip(tables) {
-                    s.coefficients = t;
-                    s.extrapolation = e;
-                }
-            }
-            "centre_of_buoyancy" => v.restoring.cb_m = c.restoring.cb_m,
-            "added_mass" => v.added_mass.matrix_kg = c.added_mass.matrix_kg,
-            "thruster" => {
-                v.thruster = c.thruster.clone();
-                v.thruster[0].table = abs("tables/t200_16v.csv");
-            }
-            other => panic!("unknown correction {other}"),
-        }
-    }
-    v.build(&Source::from_text(src.path(), src.text().to_string()))
-        .unwrap()
-}
-
-const CORRECTIONS: [&str; 8] = [
-    "alpha_units",
-    "coriolis",
-    "mass",
-    "damping",
-    "surfaces",
-    "centre_of_buoyancy",
-    "added_mass",
-    "thruster",
-];
-
 #[test]
 fn corrections_one_at_a_time() {
-    let runs = |vehicle: &Vehicle| {
-        let set = |s: &mut acutus::scenario::Scenario| s.vehicle = vehicle.clone();
-        let zz = run_with(
-            "scenarios/icinco2019/zigzag.toml",
-            &Overrides::default(),
-            set,
-        );
-        let tc = run_with(
-            "scenarios/icinco2019/turning-circle.toml",
-            &Overrides::default(),
-            |s| {
-                s.vehicle = vehicle.clone();
-                s.cases.retain(|c| c.name.ends_with("-35deg"));
-            },
-        );
-        (
-            zz.into_iter().next().unwrap(),
-            tc.into_iter().next().unwrap(),
-        )
-    };
+    // The table `acutus reproduce` writes into its report (and docs/reproduction.md quotes).
+    let rows = acutus::reproduce::corrections(&data("")).unwrap();
     println!(
         "| correction applied alone | first reversal, s | first overshoot, deg | mean pitch 20-100 s, deg | mean surge, m/s | 35 deg diameter, m | descent, m/s |"
     );
     println!("|---|---|---|---|---|---|---|");
-    let mut table = Vec::new();
-    let mut rows: Vec<(String, Vehicle)> = vec![("none (as published)".into(), variant(&[]))];
-    for c in CORRECTIONS {
-        rows.push((c.to_string(), variant(&[c])));
-    }
-    rows.push(("all of the above".into(), variant(&CORRECTIONS)));
-    for (name, v) in &rows {
-        let (z, t) = runs(v);
-        let r = (
-            first(&z, "execute_times_s"),
-            first(&z, "overshoots_deg"),
-            metric(&z, "mean_pitch_deg"),
-            metric(&z, "mean_surge_m_s"),
-            metric(&t, "steady_turning_diameter_m"),
-            metric(&t, "descent_rate_m_s"),
-        );
+    for (name, r) in &rows {
         println!(
             "| {name} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} |",
-            r.0, r.1, r.2, r.3, r.4, r.5
+            r[0], r[1], r[2], r[3], r[4], r[5]
         );
-        table.push((name.clone(), r));
     }
-    let get = |n: &str| table.iter().find(|(k, _)| k == n).unwrap().1;
+    let get = |n: &str| rows.iter().find(|(k, _)| k == n).unwrap().1;
     let base = get("none (as published)");
     // The unit error makes the control forces ~60x too small: fixing it alone shrinks the
     // 35° turn to a fraction of the paper's 87.3 m.
     assert!(
-        get("alpha_units").4 < 0.5 * base.4,
+        get("alpha_units")[4] < 0.5 * base[4],
         "{:?}",
         get("alpha_units")
     );
     // The -9° trim needs the heave-pitch cross term D53: with dissipative damping alone the
     // mean pitch moves by more than 5°.
     assert!(
-        (get("damping").2 - base.2).abs() > 5.0,
+        (get("damping")[2] - base[2]).abs() > 5.0,
         "{:?}",
         get("damping")
     );
     // The mass and inertia scaling alone changes the figures by little (a few percent).
     assert!(
-        (get("mass").4 - base.4).abs() < 0.1 * base.4,
+        (get("mass")[4] - base[4]).abs() < 0.1 * base[4],
         "{:?}",
         get("mass")
     );
+    // All of them together is the corrected vehicle under the published solver: its 35° turn
+    // is the corrected scenario's 2.40 m to a centimetre.
+    assert!(
+        (get("all of the above")[4] - 2.40).abs() < 0.01,
+        "{:?}",
+        get("all of the above")
+    );
+}
+
+#[test]
+fn reproduce_writes_the_report_and_the_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_acutus"))
+        .args(["reproduce", "-o"])
+        .arg(dir.path())
+        .arg("--data")
+        .arg(data(""))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    for needle in [
+        "Fig. 6",
+        "Fig. 8",
+        "| 35° | 87.30 (paper 87.3) | 87.29 |",
+        "12.09, 36.60, 61.18, 85.75 | 12.09, 36.60, 61.18, 85.75",
+        "Each correction applied alone",
+    ] {
+        assert!(
+            report.contains(needle),
+            "{needle} missing from the report:\n{report}"
+        );
+    }
+    for fig in [
+        "icinco2019/icinco2019-zigzag/plots",
+        "corrected/water-to-air/plots",
+        "corrected/turning-circle/plots",
+    ] {
+        let n = std::fs::read_dir(dir.path().join(fig)).unwrap().count();
+        assert!(n >= 2, "{fig}: {n} files");
+    }
 }

@@ -1,0 +1,372 @@
+//! `acutus reproduce`: every figure of the Acutus paper on both vehicle configurations, the
+//! figures as PNG/SVG, the CSVs, and a Markdown report setting the metrics beside the paper's
+//! numbers, with the measured effect of each correction applied alone.
+
+use crate::Error;
+use crate::config::{Overrides, Source, VehicleConfig};
+use crate::math::Extrapolation;
+use crate::output::{OutputError, PendingFile, plot::plot_dir};
+use crate::scenario::{CaseResult, Scenario};
+use crate::vehicle::Vehicle;
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The corrections of the published model, in the order the report lists them.
+pub const CORRECTIONS: [&str; 8] = [
+    "alpha_units",
+    "coriolis",
+    "mass",
+    "damping",
+    "surfaces",
+    "centre_of_buoyancy",
+    "added_mass",
+    "thruster",
+];
+
+/// The as-published vehicle (in `data`) with the corrected vehicle's sections for `apply`
+/// swapped in: the corrections one at a time (see `docs/reproduction.md`).
+pub fn variant(data: &Path, apply: &[&str]) -> Result<Vehicle, Error> {
+    // Absolute, because the swapped-in table paths are resolved from the other vehicle's file.
+    let data = &std::path::absolute(data).unwrap_or_else(|_| data.to_path_buf());
+    let (mut v, src) = VehicleConfig::load(&data.join("vehicles/acutus-icinco2019/vehicle.toml"))?;
+    let (c, _) = VehicleConfig::load(&data.join("vehicles/acutus/vehicle.toml"))?;
+    let abs = |rel: &str| data.join("vehicles/acutus").join(rel).display().to_string();
+    for what in apply {
+        match *what {
+            "alpha_units" => {
+                for s in &mut v.control_surface {
+                    s.coefficients = abs("tables/cl_cd.csv");
+                    s.extrapolation = Extrapolation::Clamp;
+                }
+            }
+            "coriolis" => {
+                v.rigid_body.coriolis = true;
+                v.added_mass.coriolis = true;
+            }
+            "mass" => {
+                v.rigid_body.mass_kg = c.rigid_body.mass_kg;
+                v.rigid_body.inertia_kg_m2 = c.rigid_body.inertia_kg_m2;
+                v.restoring.weight_n = c.restoring.weight_n;
+                v.restoring.buoyancy_n = c.restoring.buoyancy_n;
+            }
+            "damping" => {
+                v.damping = c.damping.clone();
+                v.damping.cfd_table = Some(abs("cfd/damping.csv"));
+            }
+            "surfaces" => {
+                // Every control-surface key but the coefficient table.
+                let tables: Vec<(String, Extrapolation)> = v
+                    .control_surface
+                    .iter()
+                    .map(|s| (s.coefficients.clone(), s.extrapolation))
+                    .collect();
+                v.control_surface = c.control_surface.clone();
+                for (s, (t, e)) in v.control_surface.iter_mut().zip(tables) {
+                    s.coefficients = t;
+                    s.extrapolation = e;
+                }
+            }
+            "centre_of_buoyancy" => v.restoring.cb_m = c.restoring.cb_m,
+            "added_mass" => v.added_mass.matrix_kg = c.added_mass.matrix_kg,
+            "thruster" => {
+                v.thruster = c.thruster.clone();
+                v.thruster[0].table = abs("tables/t200_16v.csv");
+            }
+            other => {
+                return Err(crate::config::ConfigError::Invalid {
+                    path: PathBuf::from("corrections"),
+                    line: None,
+                    key: "correction".into(),
+                    constraint: format!("one of {CORRECTIONS:?}"),
+                    value: other.into(),
+                }
+                .into());
+            }
+        }
+    }
+    Ok(v.build(&Source::from_text(src.path(), src.text().to_string()))?)
+}
+
+/// One row of the corrections table: first reversal (s), first overshoot (deg), mean pitch
+/// (deg), mean surge (m/s) of the 15/15 zigzag, and the 35° steady diameter (m) and descent
+/// rate (m/s), on the published scenarios.
+pub type CorrectionRow = (String, [f64; 6]);
+
+fn first(v: &Value) -> f64 {
+    v.as_array()
+        .and_then(|a| a.first())
+        .and_then(|v| v.as_f64())
+        .unwrap_or(f64::NAN)
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+/// The corrections applied one at a time (and all together) to the as-published vehicle.
+pub fn corrections(data: &Path) -> Result<Vec<CorrectionRow>, Error> {
+    let zz = Scenario::load(
+        &data.join("scenarios/icinco2019/zigzag.toml"),
+        &Overrides::default(),
+    )?;
+    let mut tc = Scenario::load(
+        &data.join("scenarios/icinco2019/turning-circle.toml"),
+        &Overrides::default(),
+    )?;
+    tc.cases.retain(|c| c.name.ends_with("-35deg"));
+    let mut rows = vec![("none (as published)".to_string(), variant(data, &[])?)];
+    for c in CORRECTIONS {
+        rows.push((c.to_string(), variant(data, &[c])?));
+    }
+    rows.push(("all of the above".to_string(), variant(data, &CORRECTIONS)?));
+    let mut out = Vec::with_capacity(rows.len());
+    for (name, v) in rows {
+        let mut z = zz.clone();
+        z.vehicle = v.clone();
+        let mut t = tc.clone();
+        t.vehicle = v;
+        let zr = z.simulate_all().remove(0)?;
+        let tr = t.simulate_all().remove(0)?;
+        let (zm, tm) = (&zr.metrics, &tr.metrics);
+        out.push((
+            name,
+            [
+                first(&zm["execute_times_s"]),
+                first(&zm["overshoots_deg"]),
+                num(&zm["mean_pitch_deg"]),
+                num(&zm["mean_surge_m_s"]),
+                num(&tm["steady_turning_diameter_m"]),
+                num(&tm["descent_rate_m_s"]),
+            ],
+        ));
+    }
+    Ok(out)
+}
+
+/// A paper figure's runs: its label, the as-published cases (if it has them) and the corrected.
+type FigureRuns = (&'static str, Option<Vec<CaseResult>>, Vec<CaseResult>);
+
+/// Paper figure, scenario file (relative to `data/scenarios`), for each configuration.
+const RUNS: [(&str, &str, &str); 6] = [
+    ("Fig. 6 zigzag", "icinco2019/zigzag.toml", "zigzag.toml"),
+    ("Fig. 7 pitch", "icinco2019/pitch.toml", "pitch.toml"),
+    (
+        "Fig. 8 turning circles",
+        "icinco2019/turning-circle.toml",
+        "turning-circle.toml",
+    ),
+    (
+        "Fig. 9 water to air",
+        "icinco2019/saved-run.toml",
+        "water-to-air.toml",
+    ),
+    ("Fig. 10 air to water", "", "air-to-water.toml"),
+    (
+        "Fig. 9 water to air, partial immersion",
+        "",
+        "water-to-air-blend.toml",
+    ),
+];
+
+fn run_one(data: &Path, rel: &str, dir: &Path) -> Result<Vec<CaseResult>, Error> {
+    let sc = Scenario::load(&data.join("scenarios").join(rel), &Overrides::default())?;
+    sc.run(dir)?;
+    plot_dir(dir)?;
+    sc.simulate_all().into_iter().collect()
+}
+
+/// Runs everything into `out` (`out/icinco2019/<scenario>/`, `out/corrected/<scenario>/`, each
+/// with CSVs, summary.json and plots) and writes `out/report.md`. Returns the report's path.
+pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
+    std::fs::create_dir_all(out).map_err(|e| OutputError::io(out, "create directory", e))?;
+    let mut results: Vec<FigureRuns> = Vec::new();
+    for (fig, published, corrected) in RUNS {
+        let stem = |r: &str| r.trim_end_matches(".toml").replace('/', "-");
+        let p = if published.is_empty() {
+            None
+        } else {
+            Some(run_one(
+                data,
+                published,
+                &out.join("icinco2019").join(stem(published)),
+            )?)
+        };
+        let c = run_one(
+            data,
+            corrected,
+            &out.join("corrected").join(stem(corrected)),
+        )?;
+        results.push((fig, p, c));
+    }
+    let corr = corrections(data)?;
+    let mut md = String::new();
+    let _ = writeln!(md, "# Reproduction of the Acutus paper (ICINCO 2019)\n");
+    let _ = writeln!(
+        md,
+        "Written by `acutus reproduce`. As published: `data/vehicles/acutus-icinco2019`, BS3 at 0.01 s, inputs at stage times; corrected: `data/vehicles/acutus`. Figures are in `icinco2019/` and `corrected/` beside this report.\n"
+    );
+    let m = |r: &CaseResult, k: &str| r.metrics[k].clone();
+    let fmt_list = |v: &Value| {
+        v.as_array()
+            .map(|a| {
+                a.iter()
+                    .take(4)
+                    .map(|x| format!("{:.2}", x.as_f64().unwrap_or(f64::NAN)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default()
+    };
+    // Zigzag.
+    let (_, zp, zc) = &results[0];
+    let zp = &zp.as_ref().expect("published zigzag")[0];
+    let zc = &zc[0];
+    let _ = writeln!(md, "## Fig. 6: 15/15 zigzag at 12 V\n");
+    let _ = writeln!(
+        md,
+        "| metric | paper / reference | as published | corrected |\n|---|---|---|---|"
+    );
+    let _ = writeln!(
+        md,
+        "| rudder reversals, s | 12.09, 36.60, 61.18, 85.75 | {} | {} |",
+        fmt_list(&m(zp, "execute_times_s")),
+        fmt_list(&m(zc, "execute_times_s"))
+    );
+    let _ = writeln!(
+        md,
+        "| overshoots, deg | 6.23, 6.41, 6.40 | {} | {} |",
+        fmt_list(&m(zp, "overshoots_deg")),
+        fmt_list(&m(zc, "overshoots_deg"))
+    );
+    let _ = writeln!(
+        md,
+        "| mean pitch 20-100 s, deg | -9 (reference -9.10) | {:.3} | {:.3} |",
+        num(&m(zp, "mean_pitch_deg")),
+        num(&m(zc, "mean_pitch_deg"))
+    );
+    let _ = writeln!(
+        md,
+        "| mean surge, m/s | up to 2 (reference 2.10) | {:.3} | {:.3} |\n",
+        num(&m(zp, "mean_surge_m_s")),
+        num(&m(zc, "mean_surge_m_s"))
+    );
+    // Turning circles.
+    let (_, tp, tc) = &results[2];
+    let tp = tp.as_ref().expect("published turning circles");
+    let reference = [
+        "less than a turn",
+        "137.73",
+        "112.18",
+        "99.79",
+        "92.99",
+        "89.19",
+        "87.30 (paper 87.3)",
+    ];
+    let _ = writeln!(md, "## Fig. 8: turning circles at 12 V, 300 s\n");
+    let _ = writeln!(
+        md,
+        "| rudder | reference diameter, m | as published, m | corrected, m | descent as published / corrected, m/s |\n|---|---|---|---|---|"
+    );
+    for (i, (p, c)) in tp.iter().zip(tc).enumerate() {
+        let d = |r: &CaseResult| {
+            m(r, "steady_turning_diameter_m")
+                .as_f64()
+                .map_or("no full turn".to_string(), |v| format!("{v:.2}"))
+        };
+        let _ = writeln!(
+            md,
+            "| {}° | {} | {} | {} | {:.3} / {:.3} |",
+            5 * (i + 1),
+            reference.get(i).unwrap_or(&""),
+            d(p),
+            d(c),
+            num(&m(p, "descent_rate_m_s")),
+            num(&m(c, "descent_rate_m_s"))
+        );
+    }
+    // Pitch, transitions.
+    let _ = writeln!(md, "\n## Fig. 7: pitch manoeuvre at 12 V\n");
+    let _ = writeln!(md, "| metric | as published | corrected |\n|---|---|---|");
+    let (_, pp, pc) = &results[1];
+    let pp = &pp.as_ref().expect("published pitch")[0];
+    for (k, label) in [
+        ("min_pitch_deg", "pitch minimum, deg"),
+        ("max_pitch_deg", "pitch maximum, deg"),
+        ("path_length_xz_m", "x-z path length, m"),
+        ("max_depth_m", "maximum depth, m"),
+    ] {
+        let _ = writeln!(
+            md,
+            "| {label} | {:.2} | {:.2} |",
+            num(&m(pp, k)),
+            num(&m(&pc[0], k))
+        );
+    }
+    let _ = writeln!(md, "\n## Fig. 9 and 10: transitions\n");
+    let _ = writeln!(
+        md,
+        "The published saved run (time-based phases) against its reference: surface crossing 45.2804 s, maximum depth 11.786 m, state at 70 s x = 132.623 m, z = -19.836 m.\n"
+    );
+    let sr = &results[3].1.as_ref().expect("saved run")[0];
+    let fs = &sr.metrics["final_state"];
+    let _ = writeln!(md, "| saved run | reference | acutus |\n|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| surface crossing, s | 45.2804 | {:.4} |",
+        first(&sr.metrics["surface_crossing_times_s"])
+    );
+    let _ = writeln!(
+        md,
+        "| maximum depth, m | 11.786 | {:.4} |",
+        num(&sr.metrics["max_depth_m"])
+    );
+    let _ = writeln!(md, "| x at 70 s, m | 132.623 | {:.3} |", num(&fs["x_m"]));
+    let _ = writeln!(md, "| z at 70 s, m | -19.836 | {:.3} |\n", num(&fs["z_m"]));
+    let _ = writeln!(md, "| corrected transition | events |\n|---|---|");
+    for (fig, _, c) in &results[3..] {
+        let ev = c[0].metrics["events"].as_array().map(|a| {
+            a.iter()
+                .map(|e| {
+                    format!(
+                        "{} at {:.3} s",
+                        e["event"].as_str().unwrap_or(""),
+                        e["t_s"].as_f64().unwrap_or(f64::NAN)
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; ")
+        });
+        let _ = writeln!(md, "| {fig} | {} |", ev.unwrap_or_default());
+    }
+    // Corrections.
+    let _ = writeln!(
+        md,
+        "\n## Each correction applied alone to the as-published vehicle\n"
+    );
+    let _ = writeln!(
+        md,
+        "Published scenarios (BS3, stage inputs): zigzag 15/15 and the 35° turning circle. NaN: the metric does not exist (no full turn, or no overshoot before the end). The reasons are in `docs/reproduction.md` and `data/README.md`.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| correction applied alone | first reversal, s | first overshoot, deg | mean pitch, deg | mean surge, m/s | 35° diameter, m | descent, m/s |\n|---|---|---|---|---|---|---|"
+    );
+    for (name, r) in &corr {
+        let _ = writeln!(
+            md,
+            "| {name} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} |",
+            r[0], r[1], r[2], r[3], r[4], r[5]
+        );
+    }
+    let path = out.join("report.md");
+    let (pending, file) = PendingFile::create(&path)?;
+    let mut w = std::io::BufWriter::new(file);
+    w.write_all(md.as_bytes())
+        .and_then(|_| w.flush())
+        .map_err(|e| OutputError::io(pending.temp_path(), "write", e))?;
+    drop(w);
+    pending.commit()?;
+    Ok(path)
+}
