@@ -162,7 +162,11 @@ const RUNS: [(&str, &str, &str); 6] = [
         "icinco2019/saved-run.toml",
         "water-to-air.toml",
     ),
-    ("Fig. 10 air to water", "", "air-to-water.toml"),
+    (
+        "Fig. 10 air to water",
+        "air-to-water.toml",
+        "air-to-water.toml",
+    ),
     (
         "Fig. 9 water to air, partial immersion",
         "",
@@ -170,8 +174,16 @@ const RUNS: [(&str, &str, &str); 6] = [
     ),
 ];
 
-fn run_one(data: &Path, rel: &str, dir: &Path) -> Result<Vec<CaseResult>, Error> {
-    let sc = Scenario::load(&data.join("scenarios").join(rel), &Overrides::default())?;
+fn run_one(data: &Path, rel: &str, dir: &Path, published: bool) -> Result<Vec<CaseResult>, Error> {
+    // A scenario outside icinco2019/ run for the published configuration (the paper's Fig. 10:
+    // its inputs are not in the reference) flies the as-published vehicle instead.
+    let vehicle = (published && !rel.starts_with("icinco2019/"))
+        .then(|| data.join("vehicles/acutus-icinco2019/vehicle.toml"));
+    let overrides = Overrides {
+        vehicle,
+        ..Overrides::default()
+    };
+    let sc = Scenario::load(&data.join("scenarios").join(rel), &overrides)?;
     sc.run(dir)?;
     plot_dir(dir)?;
     sc.simulate_all().into_iter().collect()
@@ -191,12 +203,14 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
                 data,
                 published,
                 &out.join("icinco2019").join(stem(published)),
+                true,
             )?)
         };
         let c = run_one(
             data,
             corrected,
             &out.join("corrected").join(stem(corrected)),
+            false,
         )?;
         results.push((fig, p, c));
     }
@@ -324,8 +338,16 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
     );
     let _ = writeln!(md, "| x at 70 s, m | 132.623 | {:.3} |", num(&fs["x_m"]));
     let _ = writeln!(md, "| z at 70 s, m | -19.836 | {:.3} |\n", num(&fs["z_m"]));
-    let _ = writeln!(md, "| corrected transition | events |\n|---|---|");
-    for (fig, _, c) in &results[3..] {
+    let _ = writeln!(md, "| transition | events |\n|---|---|");
+    let (_, a2w, _) = &results[4];
+    let published_a2w = a2w.iter().map(|r| {
+        (
+            "Fig. 10 air to water, as published (the corrected inputs)",
+            r,
+        )
+    });
+    let corrected_runs = results[3..].iter().map(|(fig, _, c)| (*fig, c));
+    for (fig, c) in corrected_runs.chain(published_a2w) {
         let ev = c[0].metrics["events"].as_array().map(|a| {
             a.iter()
                 .map(|e| {
