@@ -121,16 +121,34 @@ impl ButcherTableau {
     where
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
     {
+        self.step_into(t, h, x, |t, x, k| *k = f(t, x))
+    }
+
+    /// [`ButcherTableau::step`] with the derivative written in place: `f(t, x, k)` stores
+    /// ẋ(t, x) in `k`, a stage slot that holds zeros when `f` is called (the derivative need not
+    /// be returned and copied: 41 doubles for the vehicle's state). Same arithmetic, same calls.
+    #[inline]
+    pub(crate) fn step_into<const N: usize, F>(
+        &self,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        mut f: F,
+    ) -> SVector<f64, N>
+    where
+        F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
+    {
         let mut k = [SVector::<f64, N>::zeros(); MAX_STAGES];
         for i in 0..self.stages {
+            let (done, rest) = k.split_at_mut(i);
             let mut xi = *x;
-            for (j, kj) in k.iter().enumerate().take(i) {
+            for (j, kj) in done.iter().enumerate() {
                 let a = self.a[i][j];
                 if a != 0.0 {
                     xi.axpy(h * a, kj, 1.0);
                 }
             }
-            k[i] = f(t + self.c[i] * h, &xi);
+            f(t + self.c[i] * h, &xi, &mut rest[0]);
         }
         let mut out = *x;
         for (i, ki) in k.iter().enumerate().take(self.stages) {

@@ -2,7 +2,7 @@
 //! coefficients: the paper's eq. (2)-(9) written in 3-D.
 
 use crate::math::Table;
-use nalgebra::{Rotation3, Unit, Vector3, Vector6};
+use nalgebra::{Unit, Vector3, Vector6};
 use serde::Deserialize;
 
 /// What a surface is for; scenarios address surfaces by kind (`rudder`, `flap`) or by name.
@@ -90,6 +90,116 @@ pub struct ControlSurface {
     cd_col: usize,
     limits_rad: (f64, f64),
     rotational_flow: bool,
+    // Derived from the fields above by the constructors, for the hot loop.
+    r_cp_m: Vector3<f64>,
+    turn: HingeRotation,
+}
+
+/// The rotation R(ĥ, φ) about a fixed unit hinge ĥ, with the products of ĥ's components that
+/// do not depend on φ computed once. Its entries are the same expressions, evaluated in the
+/// same order, as those of nalgebra's `Rotation3::from_axis_angle(ĥ, φ)`, and products with
+/// it are summed column by column as nalgebra's matrix-vector product does, so the results
+/// are bit for bit those of `Rotation3::from_axis_angle(ĥ, φ) * v` (up to the sign of a zero
+/// component):
+///
+/// ```text
+/// R(ĥ, φ) = [ u_x² + (1 - u_x²) c       u_x u_y (1 - c) - u_z s   u_x u_z (1 - c) + u_y s ]
+///           [ u_x u_y (1 - c) + u_z s   u_y² + (1 - u_y²) c       u_y u_z (1 - c) - u_x s ]
+///           [ u_x u_z (1 - c) - u_y s   u_y u_z (1 - c) + u_x s   u_z² + (1 - u_z²) c     ]
+/// ```
+/// with s = sin φ, c = cos φ (Rodrigues' formula written out; R = I for φ = 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct HingeRotation {
+    u: Vector3<f64>,
+    sq: Vector3<f64>,
+    one_m_sq: Vector3<f64>,
+    uxuy: f64,
+    uxuz: f64,
+    uyuz: f64,
+}
+
+/// An angle φ (rad) with its sine and cosine: one `sin_cos` per angle, shared by every use of
+/// it (the chord and the lever arm; across the stages of a step, see `Vehicle::step`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Turn {
+    angle: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl Turn {
+    #[inline]
+    fn new(angle: f64) -> Self {
+        let (sin, cos) = ControlSurface::sin_cos(angle);
+        Self { angle, sin, cos }
+    }
+}
+
+impl HingeRotation {
+    fn new(hinge: &Unit<Vector3<f64>>) -> Self {
+        let u = hinge.into_inner();
+        let sq = u.component_mul(&u);
+        Self {
+            u,
+            sq,
+            one_m_sq: Vector3::repeat(1.0) - sq,
+            uxuy: u.x * u.y,
+            uxuz: u.x * u.z,
+            uyuz: u.y * u.z,
+        }
+    }
+
+    /// Column `j` of R(ĥ, φ) for s = sin φ, c = cos φ and 1 - c.
+    #[inline]
+    fn column(&self, j: usize, s: f64, c: f64, one_m_c: f64) -> Vector3<f64> {
+        let u = &self.u;
+        match j {
+            0 => Vector3::new(
+                self.sq.x + self.one_m_sq.x * c,
+                self.uxuy * one_m_c + u.z * s,
+                self.uxuz * one_m_c - u.y * s,
+            ),
+            1 => Vector3::new(
+                self.uxuy * one_m_c - u.z * s,
+                self.sq.y + self.one_m_sq.y * c,
+                self.uyuz * one_m_c + u.x * s,
+            ),
+            _ => Vector3::new(
+                self.uxuz * one_m_c + u.y * s,
+                self.uyuz * one_m_c - u.x * s,
+                self.sq.z + self.one_m_sq.z * c,
+            ),
+        }
+    }
+
+    /// R(ĥ, φ) x̂_b: the first column.
+    #[inline]
+    fn x_axis(&self, t: Turn) -> Vector3<f64> {
+        if t.angle == 0.0 {
+            return Vector3::x();
+        }
+        self.column(0, t.sin, t.cos, 1.0 - t.cos)
+    }
+
+    /// R(ĥ, φ) v, given its first column `x_axis` = [`HingeRotation::x_axis`]`(t)`: the columns
+    /// summed in order, leaving out the second and third where a zero component of `v`
+    /// multiplies them (they would add only zeros). A lever arm along the chord line, the usual
+    /// case, needs no more than `x_axis`.
+    #[inline]
+    fn rotate(&self, t: Turn, x_axis: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+        if t.angle == 0.0 {
+            return *v;
+        }
+        let one_m_c = 1.0 - t.cos;
+        let mut out = x_axis * v.x;
+        if v.y != 0.0 {
+            out += self.column(1, t.sin, t.cos, one_m_c) * v.y;
+        }
+        if v.z != 0.0 {
+            out += self.column(2, t.sin, t.cos, one_m_c) * v.z;
+        }
+        out
+    }
 }
 
 impl ControlSurface {
@@ -121,6 +231,8 @@ impl ControlSurface {
             cd_col,
             limits_rad,
             rotational_flow,
+            r_cp_m,
+            turn: HingeRotation::new(&hinge),
         }
     }
 
@@ -150,12 +262,13 @@ impl ControlSurface {
         self.r_hinge_m = r_hinge_m;
         self.arm_m = arm_m;
         self.arm_rotation = rotation;
+        self.r_cp_m = r_hinge_m + arm_m;
         self
     }
 
     /// Centre of pressure at zero deflection and zero flow angle, {b}, m.
     pub fn r_cp_m(&self) -> Vector3<f64> {
-        self.r_hinge_m + self.arm_m
+        self.r_cp_m
     }
 
     /// Hinge point, lever arm ({b}, m) and how the arm turns.
@@ -169,12 +282,27 @@ impl ControlSurface {
         if self.arm_m == Vector3::zeros() {
             return self.r_hinge_m;
         }
-        let h = self.hinge.into_inner();
-        let phi = match self.arm_rotation {
-            CpArm::Deflection => delta_rad,
-            CpArm::FlowAngleEq9 => v_p.dot(&Vector3::x().cross(&h)).atan2(v_p.x),
+        let delta = Turn::new(delta_rad);
+        self.r_cp_turned(delta, &self.turn.x_axis(delta), v_p)
+    }
+
+    /// [`ControlSurface::r_cp_at`] with the deflection's sine and cosine and the chord
+    /// `R(ĥ, δ) x̂_b` already known. Always inlined: returned through memory, the vector is
+    /// written and read back in pieces of different widths, which stalls the read.
+    #[inline(always)]
+    fn r_cp_turned(&self, delta: Turn, chord: &Vector3<f64>, v_p: &Vector3<f64>) -> Vector3<f64> {
+        if self.arm_m == Vector3::zeros() {
+            return self.r_hinge_m;
+        }
+        let arm = match self.arm_rotation {
+            CpArm::Deflection => self.turn.rotate(delta, chord, &self.arm_m),
+            CpArm::FlowAngleEq9 => {
+                let h = self.hinge.into_inner();
+                let beta = Turn::new(v_p.dot(&Vector3::x().cross(&h)).atan2(v_p.x));
+                self.turn.rotate(beta, &self.turn.x_axis(beta), &self.arm_m)
+            }
         };
-        self.r_hinge_m + Rotation3::from_axis_angle(&self.hinge, phi) * self.arm_m
+        self.r_hinge_m + arm
     }
 
     /// Hinge axis (unit, {b}); a positive deflection rotates the plate about it by the
@@ -209,11 +337,23 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> SurfaceLoads {
+        self.loads_turned(Turn::new(delta_rad), v_b, omega_b, rho)
+    }
+
+    /// [`ControlSurface::loads`] with the deflection's sine and cosine already known.
+    #[inline(always)]
+    fn loads_turned(
+        &self,
+        delta: Turn,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> SurfaceLoads {
         let h = self.hinge.into_inner();
         let mut v = *v_b;
         if self.rotational_flow {
             // The flow at the nominal centre of pressure (the arm's own motion is second order).
-            v += omega_b.cross(&self.r_cp_m());
+            v += omega_b.cross(&self.r_cp_m);
         }
         let v_p = v - h * h.dot(&v);
         let speed2 = v_p.norm_squared();
@@ -222,7 +362,8 @@ impl ControlSurface {
         }
         let speed = speed2.sqrt();
         let dir = v_p / speed;
-        let chord = Rotation3::from_axis_angle(&self.hinge, delta_rad) * Vector3::x();
+        // The one sin_cos of δ serves the chord and (CpArm::Deflection) the lever arm.
+        let chord = self.turn.x_axis(delta);
         let normal = h.cross(&chord);
         let (vc, vn) = (v_p.dot(&chord), v_p.dot(&normal));
         let alpha = vn.abs().atan2(vc.abs());
@@ -236,7 +377,7 @@ impl ControlSurface {
         let side = l_raw.dot(&normal) * vn;
         let l_hat = if side > 0.0 { -l_raw } else { l_raw };
         let f = -drag * dir + lift * l_hat;
-        let m = self.r_cp_at(delta_rad, &v_p).cross(&f);
+        let m = self.r_cp_turned(delta, &chord, &v_p).cross(&f);
         SurfaceLoads {
             speed_m_s: speed,
             alpha_rad: alpha,
@@ -257,6 +398,37 @@ impl ControlSurface {
     ) -> Vector6<f64> {
         self.loads(delta_rad, v_b, omega_b, rho).wrench
     }
+
+    /// (sin δ, cos δ) as [`ControlSurface::wrench_at`] takes them: (0, 1) at δ = 0, where
+    /// the rotation is exactly the identity (as nalgebra's `Rotation3::from_axis_angle` makes
+    /// it) and no trigonometry is needed.
+    #[inline]
+    pub(crate) fn sin_cos(delta_rad: f64) -> (f64, f64) {
+        if delta_rad == 0.0 {
+            (0.0, 1.0)
+        } else {
+            delta_rad.sin_cos()
+        }
+    }
+
+    /// [`ControlSurface::wrench`] with `sin_cos = ControlSurface::sin_cos(delta_rad)` already
+    /// known (the vehicle keeps it over the stages of a step).
+    #[inline]
+    pub(crate) fn wrench_at(
+        &self,
+        delta_rad: f64,
+        (sin, cos): (f64, f64),
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> Vector6<f64> {
+        let delta = Turn {
+            angle: delta_rad,
+            sin,
+            cos,
+        };
+        self.loads_turned(delta, v_b, omega_b, rho).wrench
+    }
 }
 
 #[cfg(test)]
@@ -264,7 +436,114 @@ mod tests {
     use super::*;
     use crate::math::Extrapolation;
     use approx::assert_relative_eq;
+    use nalgebra::Rotation3;
+    use proptest::prelude::*;
     use std::path::Path;
+
+    /// The surface evaluated with nalgebra's axis-angle rotations, as written before the hinge
+    /// rotation was precomputed: the reference the fast path must match to the bit.
+    fn loads_with_nalgebra(
+        s: &ControlSurface,
+        delta_rad: f64,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> SurfaceLoads {
+        let h = s.hinge.into_inner();
+        let mut v = *v_b;
+        if s.rotational_flow {
+            v += omega_b.cross(&(s.r_hinge_m + s.arm_m));
+        }
+        let v_p = v - h * h.dot(&v);
+        let speed2 = v_p.norm_squared();
+        if speed2 == 0.0 {
+            return SurfaceLoads::default();
+        }
+        let speed = speed2.sqrt();
+        let dir = v_p / speed;
+        let chord = Rotation3::from_axis_angle(&s.hinge, delta_rad) * Vector3::x();
+        let normal = h.cross(&chord);
+        let (vc, vn) = (v_p.dot(&chord), v_p.dot(&normal));
+        let alpha = vn.abs().atan2(vc.abs());
+        let c = s.coefficients.locate(alpha);
+        let q = 0.5 * rho * s.area_m2 * speed2;
+        let drag = q * s.coefficients.value(c, s.cd_col);
+        let lift = q * s.coefficients.value(c, s.cl_col);
+        let l_raw = h.cross(&dir);
+        let l_hat = if l_raw.dot(&normal) * vn > 0.0 {
+            -l_raw
+        } else {
+            l_raw
+        };
+        let f = -drag * dir + lift * l_hat;
+        let r_cp = if s.arm_m == Vector3::zeros() {
+            s.r_hinge_m
+        } else {
+            let phi = match s.arm_rotation {
+                CpArm::Deflection => delta_rad,
+                CpArm::FlowAngleEq9 => v_p.dot(&Vector3::x().cross(&h)).atan2(v_p.x),
+            };
+            s.r_hinge_m + Rotation3::from_axis_angle(&s.hinge, phi) * s.arm_m
+        };
+        let m = r_cp.cross(&f);
+        SurfaceLoads {
+            speed_m_s: speed,
+            alpha_rad: alpha,
+            drag_n: drag,
+            lift_n: lift,
+            wrench: Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z),
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn precomputed_rotation_matches_nalgebra_to_the_bit(
+            hinge in prop::array::uniform3(-1.0f64..1.0),
+            arm in prop::array::uniform3(-0.1f64..0.1),
+            arm_zeros in prop::array::uniform3(any::<bool>()),
+            r_hinge in prop::array::uniform3(-0.5f64..0.5),
+            v in prop::array::uniform3(-3.0f64..3.0),
+            w in prop::array::uniform3(-1.0f64..1.0),
+            delta in prop_oneof![Just(0.0), -1.0f64..1.0],
+            flow_angle in any::<bool>(),
+            rotational_flow in any::<bool>(),
+        ) {
+            // Any hinge not along body x, an arm with some components exactly zero (the cases
+            // the rotation skips), both arm rotations, deflection zero (the identity) or not.
+            let h = Vector3::from(hinge);
+            prop_assume!(h.norm() > 0.1 && h.normalize().x.abs() < 0.99);
+            let arm = Vector3::from_fn(|i, _| if arm_zeros[i] { 0.0 } else { arm[i] });
+            let rotation = if flow_angle { CpArm::FlowAngleEq9 } else { CpArm::Deflection };
+            let s = ControlSurface::new(
+                "s",
+                SurfaceKind::Rudder,
+                0.01,
+                Vector3::zeros(),
+                Unit::new_normalize(h),
+                table(),
+                (0, 1),
+                (-1.0, 1.0),
+                rotational_flow,
+            )
+            .with_arm(Vector3::from(r_hinge), arm, rotation);
+            let (v, w) = (Vector3::from(v), Vector3::from(w));
+            let fast = s.loads(delta, &v, &w, 1000.0);
+            prop_assert_eq!(fast, loads_with_nalgebra(&s, delta, &v, &w, 1000.0));
+            let sc = ControlSurface::sin_cos(delta);
+            prop_assert_eq!(s.wrench_at(delta, sc, &v, &w, 1000.0), fast.wrench);
+            let v_p = v - s.hinge() * s.hinge().dot(&v);
+            let reference = if arm == Vector3::zeros() {
+                Vector3::from(r_hinge)
+            } else {
+                let phi = match rotation {
+                    CpArm::Deflection => delta,
+                    CpArm::FlowAngleEq9 => v_p.dot(&Vector3::x().cross(&s.hinge())).atan2(v_p.x),
+                };
+                Vector3::from(r_hinge) + Rotation3::from_axis_angle(&s.hinge, phi) * arm
+            };
+            prop_assert_eq!(s.r_cp_at(delta, &v_p), reference);
+        }
+    }
 
     /// A flat-plate-like table: C_L = 1.7 sin α cos α·(…), C_D = 0.02 + 1.7 sin² α.
     fn table() -> Table {

@@ -12,13 +12,20 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 pub struct AddedMass {
     m_a: Matrix6<f64>,
     coriolis: bool,
+    // The 3×3 blocks A₁₁, A₁₂, A₂₁, A₂₂ of M_A, copied out once for `coriolis_wrench`.
+    blocks: [Matrix3<f64>; 4],
 }
 
 impl AddedMass {
     /// Wraps a checked M_A (symmetric positive semidefinite; the config layer checks it).
     /// `coriolis = false` omits C_A(ν)ν from the equations of motion.
     pub fn new(m_a: Matrix6<f64>, coriolis: bool) -> Self {
-        Self { m_a, coriolis }
+        let block = |r, c| m_a.fixed_view::<3, 3>(r, c).into_owned();
+        Self {
+            m_a,
+            coriolis,
+            blocks: [block(0, 0), block(0, 3), block(3, 0), block(3, 3)],
+        }
     }
 
     /// No added mass (a body in air).
@@ -36,11 +43,9 @@ impl AddedMass {
         self.coriolis
     }
 
+    #[inline]
     fn blocks(&self, nu: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        let a11: Matrix3<f64> = self.m_a.fixed_view::<3, 3>(0, 0).into_owned();
-        let a12: Matrix3<f64> = self.m_a.fixed_view::<3, 3>(0, 3).into_owned();
-        let a21: Matrix3<f64> = self.m_a.fixed_view::<3, 3>(3, 0).into_owned();
-        let a22: Matrix3<f64> = self.m_a.fixed_view::<3, 3>(3, 3).into_owned();
+        let [a11, a12, a21, a22] = &self.blocks;
         let v = Vector3::new(nu[0], nu[1], nu[2]);
         let w = Vector3::new(nu[3], nu[4], nu[5]);
         (a11 * v + a12 * w, a21 * v + a22 * w)

@@ -22,6 +22,78 @@ pub struct Damping {
     quadratic_pos: Matrix6<f64>,
     linear_neg: Matrix6<f64>,
     quadratic_neg: Matrix6<f64>,
+    // For `wrench`: the diagonal, and the off-diagonal entries where any of the four matrices
+    // is nonzero, below and above the diagonal, column by column. Fitted and diagonal matrices
+    // are mostly zeros (4 off-diagonal entries of 30 for the corrected Acutus, none for a
+    // diagonal drag).
+    diagonal: [Entry; 6],
+    lower: Sparse,
+    upper: Sparse,
+}
+
+/// One coefficient position (i, j) with its values (L⁺_ij, Q⁺_ij) and (L⁻_ij, Q⁻_ij).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Entry {
+    i: usize,
+    j: usize,
+    pos: (f64, f64),
+    neg: (f64, f64),
+}
+
+impl Entry {
+    fn at(i: usize, j: usize, m: [&Matrix6<f64>; 4]) -> Self {
+        Self {
+            i,
+            j,
+            pos: (m[0][(i, j)], m[1][(i, j)]),
+            neg: (m[2][(i, j)], m[3][(i, j)]),
+        }
+    }
+
+    /// (L_ij + Q_ij |ν_j|) ν_j with the set chosen by the sign of ν_j ≠ 0.
+    #[inline]
+    fn term(&self, nu_j: f64) -> f64 {
+        let (l, q) = if nu_j >= 0.0 { self.pos } else { self.neg };
+        (l + q * nu_j.abs()) * nu_j
+    }
+}
+
+/// The nonzero entries of one triangle, column by column (rows ascending within a column).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Sparse {
+    entries: [Entry; 15],
+    len: usize,
+}
+
+impl Sparse {
+    fn new(m: [&Matrix6<f64>; 4], upper: bool) -> Self {
+        let mut s = Self {
+            entries: [Entry::default(); 15],
+            len: 0,
+        };
+        for j in 0..6 {
+            for i in 0..6 {
+                let e = Entry::at(i, j, m);
+                let in_triangle = if upper { i < j } else { i > j };
+                if in_triangle && (e.pos != (0.0, 0.0) || e.neg != (0.0, 0.0)) {
+                    s.entries[s.len] = e;
+                    s.len += 1;
+                }
+            }
+        }
+        s
+    }
+
+    /// out_i += term_ij(ν_j) over the entries, in their order.
+    #[inline]
+    fn add_to(&self, out: &mut Vector6<f64>, nu: &Vector6<f64>) {
+        for e in &self.entries[..self.len] {
+            let nj = nu[e.j];
+            if nj != 0.0 {
+                out[e.i] += e.term(nj);
+            }
+        }
+    }
 }
 
 impl Damping {
@@ -37,11 +109,15 @@ impl Damping {
         linear_neg: Matrix6<f64>,
         quadratic_neg: Matrix6<f64>,
     ) -> Self {
+        let m = [&linear_pos, &quadratic_pos, &linear_neg, &quadratic_neg];
         Self {
             linear_pos,
             quadratic_pos,
             linear_neg,
             quadratic_neg,
+            diagonal: std::array::from_fn(|i| Entry::at(i, i, m)),
+            lower: Sparse::new(m, false),
+            upper: Sparse::new(m, true),
         }
     }
 
@@ -81,20 +157,21 @@ impl Damping {
     }
 
     /// The damping wrench D(ν)ν, N and N·m (enters with a minus sign on the force side).
+    ///
+    /// Each row is summed in increasing j, as the full sum over all 36 entries is (the terms
+    /// below the diagonal, then the diagonal, then those above), but over the nonzero
+    /// coefficients only: a zero coefficient adds (0 + 0·|ν_j|) ν_j = ±0, which changes no
+    /// sum, so the result is the full sum's (for finite ν).
     #[inline]
     pub fn wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
         let mut out = Vector6::zeros();
-        for j in 0..6 {
-            let nj = nu[j];
-            if nj == 0.0 {
-                continue;
-            }
-            let (l, q) = self.columns(nj);
-            let a = nj.abs();
-            for i in 0..6 {
-                out[i] += (l[(i, j)] + q[(i, j)] * a) * nj;
+        self.lower.add_to(&mut out, nu);
+        for (i, e) in self.diagonal.iter().enumerate() {
+            if nu[i] != 0.0 {
+                out[i] += e.term(nu[i]);
             }
         }
+        self.upper.add_to(&mut out, nu);
         out
     }
 }
@@ -146,6 +223,39 @@ mod tests {
     use approx::assert_relative_eq;
     use proptest::prelude::*;
 
+    /// D(ν)ν summed over all 36 entries, column by column: the reference for the sparse sum.
+    fn dense_wrench(d: &Damping, nu: &Vector6<f64>) -> Vector6<f64> {
+        let mut out = Vector6::zeros();
+        for j in 0..6 {
+            let nj = nu[j];
+            if nj == 0.0 {
+                continue;
+            }
+            let (l, q) = d.columns(nj);
+            for i in 0..6 {
+                out[i] += (l[(i, j)] + q[(i, j)] * nj.abs()) * nj;
+            }
+        }
+        out
+    }
+
+    /// A matrix with entries in ±50 where `mask` is set and exact zeros elsewhere.
+    fn sparse() -> impl Strategy<Value = Matrix6<f64>> {
+        (
+            prop::collection::vec(-50.0f64..50.0, 36),
+            prop::collection::vec(prop::bool::weighted(0.3), 36),
+        )
+            .prop_map(|(v, mask)| {
+                Matrix6::from_fn(|i, j| {
+                    if mask[6 * i + j] || i == j {
+                        v[6 * i + j]
+                    } else {
+                        0.0
+                    }
+                })
+            })
+    }
+
     #[test]
     fn diagonal_fossen_damping() {
         let d = Damping::new(
@@ -188,6 +298,19 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn sparse_sum_equals_the_full_sum_to_the_bit(
+            lp in sparse(), qp in sparse(), ln in sparse(), qn in sparse(),
+            nu in prop::array::uniform6(prop_oneof![Just(0.0), -3.0f64..3.0]),
+        ) {
+            // Cross terms above and below the diagonal, different patterns for the two signs,
+            // zero velocity components: the same sums in the same order, so equal, not close.
+            let d = Damping::asymmetric(lp, qp, ln, qn);
+            let nu = Vector6::from(nu);
+            prop_assert_eq!(d.wrench(&nu), dense_wrench(&d, &nu));
+            prop_assert_eq!(d.wrench(&nu), d.d(&nu) * nu);
+        }
+
         #[test]
         fn positive_diagonal_damping_dissipates(
             l in prop::array::uniform6(0.0f64..50.0),

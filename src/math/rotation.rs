@@ -1,7 +1,7 @@
 //! Attitude representations and the kinematic transformations between body and world frames.
 
 use nalgebra::{
-    Matrix3, Matrix4x3, Matrix6, Quaternion, Rotation3, SMatrix, UnitQuaternion, Vector3,
+    Matrix3, Matrix4x3, Matrix6, Quaternion, Rotation3, SMatrix, UnitQuaternion, Vector3, Vector4,
 };
 use std::f64::consts::{PI, TAU};
 
@@ -193,9 +193,26 @@ pub fn j_euler(e: EulerZyx) -> Matrix6<f64> {
 ///                [  ε3   η   -ε1 ]
 ///                [ -ε2   ε1   η  ]
 /// ```
+#[inline]
 pub fn quaternion_rate(q: [f64; 4]) -> Matrix4x3<f64> {
     let [w, x, y, z] = q;
     0.5 * Matrix4x3::new(-x, -y, -z, w, -z, y, z, w, -x, -y, x, w)
+}
+
+/// The quaternion derivative `q̇ = T_q(q) ω_b` (rad/s in, 1/s out) without building T_q: each
+/// entry of T_q and the sum over the columns are evaluated as in
+/// `quaternion_rate(q) * omega_b`, so the result is the same to the bit.
+#[inline]
+pub(crate) fn quaternion_derivative(q: [f64; 4], omega_b: &Vector3<f64>) -> Vector4<f64> {
+    let [w, x, y, z] = q;
+    let (p, r, s) = (omega_b.x, omega_b.y, omega_b.z);
+    let t = |e: f64| 0.5 * e;
+    Vector4::new(
+        t(-x) * p + t(-y) * r + t(-z) * s,
+        t(w) * p + t(-z) * r + t(y) * s,
+        t(z) * p + t(w) * r + t(-x) * s,
+        t(-y) * p + t(x) * r + t(w) * s,
+    )
 }
 
 /// Kinematic Jacobian in quaternion form, a 7×6 matrix with `[ṗ_n; q̇] = J_q(η) ν`:
@@ -287,6 +304,14 @@ mod tests {
             let edot = t_euler(e) * omega;
             let e1 = EulerZyx { roll: e.roll + h * edot[0], pitch: e.pitch + h * edot[1], yaw: e.yaw + h * edot[2] };
             assert_relative_eq!(q1.r_nb(), Attitude::from_euler_zyx(e1).r_nb(), epsilon = 1e-9);
+        }
+
+        #[test]
+        fn quaternion_derivative_is_t_q_times_omega(e in angles(), w in prop::array::uniform3(-5.0f64..5.0)) {
+            // The same arithmetic in the same order: equal to the bit, not just to rounding.
+            let q = Attitude::from_euler_zyx(e).wxyz();
+            let omega = Vector3::from(w);
+            prop_assert_eq!(quaternion_derivative(q, &omega), quaternion_rate(q) * omega);
         }
 
         #[test]

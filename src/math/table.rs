@@ -385,6 +385,44 @@ mod tests {
     }
 
     #[test]
+    fn uniform_segment_index_is_the_clamped_floor() {
+        // The truncating cast in `locate` picks the segment floor(f) would, clamped to the
+        // table: below it, at and between breakpoints, beyond it, for ±0, NaN and ±inf.
+        let xs: Vec<f64> = (0..11).map(|i| i as f64 * 0.25).collect();
+        let t = Table::from_columns(
+            Path::new("t"),
+            "x",
+            xs,
+            vec![("y".into(), vec![0.0; 11])],
+            Extrapolation::Linear,
+        )
+        .unwrap();
+        let (x0, inv_dx) = t.uniform.unwrap();
+        let special = [
+            -1e300,
+            -3.0,
+            -0.26,
+            -0.25,
+            -1e-300,
+            -0.0,
+            0.0,
+            1e-300,
+            0.25,
+            2.5,
+            1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let grid = (0..1000).map(|k| -1.0 + k as f64 * 0.0043);
+        for q in special.into_iter().chain(grid) {
+            let f = (q - x0) * inv_dx;
+            let floor = (f.floor().max(0.0) as usize).min(t.x.len() - 2);
+            assert_eq!(t.locate(q).i, floor, "x = {q}");
+        }
+    }
+
+    #[test]
     fn errors_name_file_line_and_column() {
         let f = write("alpha_deg,cl,cd\n0,0,1\n10,x,2\n");
         let e = Table::from_csv(f.path(), &[DEG], &["cl", "cd"], Extrapolation::Clamp)

@@ -12,7 +12,7 @@ pub(crate) use state::{nu_of, quaternion_of};
 use crate::actuators::{ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, Thruster};
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::integrator::ButcherTableau;
-use crate::math::{quaternion_rate, rotation_from_wxyz};
+use crate::math::{quaternion_derivative, rotation_from_wxyz};
 use crate::rigid_body::RigidBody;
 use nalgebra::{Cholesky, Matrix3, Matrix6, Vector3, Vector6};
 
@@ -49,6 +49,9 @@ pub struct Hull {
     restoring: Restoring,
     m: Matrix6<f64>,
     m_inv: Matrix6<f64>,
+    // The diagonal of M⁻¹ when that is all there is (CG at the origin, principal axes,
+    // uncoupled added mass: the shipped vehicles), for `acceleration`.
+    m_inv_diagonal: Option<Vector6<f64>>,
 }
 
 /// Why a set of hull terms does not make a hull.
@@ -72,13 +75,16 @@ impl Hull {
         let m = rigid_body.m_rb() + added_mass.m_a();
         let m_sym = 0.5 * (m + m.transpose());
         let chol = Cholesky::new(m_sym).ok_or(HullError::MassMatrixNotPositiveDefinite)?;
+        let m_inv = chol.inverse();
+        let diagonal = m_inv.diagonal();
         Ok(Self {
             rigid_body,
             added_mass,
             damping,
             restoring,
             m: m_sym,
-            m_inv: chol.inverse(),
+            m_inv,
+            m_inv_diagonal: (m_inv == Matrix6::from_diagonal(&diagonal)).then_some(diagonal),
         })
     }
 
@@ -138,7 +144,12 @@ impl Hull {
         nu: &Vector6<f64>,
         tau: &Vector6<f64>,
     ) -> Vector6<f64> {
-        self.m_inv * (tau + self.wrench(r_nb, nu))
+        let total = tau + self.wrench(r_nb, nu);
+        match &self.m_inv_diagonal {
+            // The off-diagonal terms of the full product are zeros: the same sums.
+            Some(d) => d.component_mul(&total),
+            None => self.m_inv * total,
+        }
     }
 }
 
@@ -478,7 +489,7 @@ impl Vehicle {
             Medium::Air if inputs.rotors_on => loads.rotors = self.rotor_wrench(x, inputs, &w),
             Medium::Air => {}
             Medium::Blend => {
-                let b = self.blend_terms(x, inputs);
+                let b = self.blend_terms(x, inputs, &mut SurfaceTrig::new());
                 loads.coriolis = -b.coriolis;
                 loads.damping = -b.damping;
                 loads.restoring = -b.restoring;
@@ -511,6 +522,10 @@ impl Vehicle {
 
     #[inline]
     fn external_wrench(&self, r_nb: &Matrix3<f64>, inputs: &Inputs) -> Vector6<f64> {
+        // Without a NED wrench (the usual case) the rotated part is zero and adds nothing.
+        if inputs.wrench_n == Vector6::zeros() {
+            return inputs.wrench_b;
+        }
         let r_bn = r_nb.transpose();
         let f_b = r_bn * inputs.wrench_n.fixed_rows::<3>(0);
         let m_b = r_bn * inputs.wrench_n.fixed_rows::<3>(3);
@@ -531,17 +546,37 @@ impl Vehicle {
     /// ```
     #[inline]
     pub fn derivative(&self, x: &StateVector, inputs: &Inputs) -> StateVector {
+        let mut dx = StateVector::zeros();
+        self.derivative_into(x, inputs, &mut SurfaceTrig::new(), &mut dx);
+        dx
+    }
+
+    /// [`Vehicle::derivative`] written into `dx`, which must hold zeros on entry (the slots of
+    /// absent actuator lags stay zero), taking the surfaces' sin δ and cos δ from `trig` when
+    /// it holds them for the same δ (the stages of one step).
+    #[inline]
+    fn derivative_into(
+        &self,
+        x: &StateVector,
+        inputs: &Inputs,
+        trig: &mut SurfaceTrig,
+        dx: &mut StateVector,
+    ) {
         let q = quaternion_of(x);
         let r_nb = rotation_from_wxyz(q);
         let nu = nu_of(x);
         let (v_b, omega_b) = split(&nu);
         let mut tau = self.external_wrench(&r_nb, inputs);
-        let mut dx = StateVector::zeros();
+        debug_assert!(
+            dx.iter().all(|&v| v == 0.0),
+            "derivative_into needs a zeroed dx"
+        );
         match inputs.medium {
             Medium::Water => {
                 let rho = self.environment.water_density_kg_m3;
                 for (k, s) in self.surfaces.iter().enumerate() {
-                    tau += s.wrench(s.clamp(inputs.surfaces_rad[k]), &v_b, &omega_b, rho);
+                    let delta = s.clamp(inputs.surfaces_rad[k]);
+                    tau += s.wrench_at(delta, trig.sin_cos(k, delta), &v_b, &omega_b, rho);
                 }
                 for (k, t) in self.thrusters.iter().enumerate() {
                     tau += t.wrench(self.thruster_voltage(k, x, inputs));
@@ -567,10 +602,10 @@ impl Vehicle {
         dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
             .copy_from_slice(&inputs.control_dot);
         if inputs.frozen {
-            return dx;
+            return;
         }
         let nu_dot = if inputs.medium == Medium::Blend {
-            let b = self.blend_terms(x, inputs);
+            let b = self.blend_terms(x, inputs, trig);
             let total = tau - b.coriolis - b.damping - b.restoring
                 + b.surfaces.iter().sum::<Vector6<f64>>()
                 + b.thrusters.iter().sum::<Vector6<f64>>()
@@ -584,17 +619,16 @@ impl Vehicle {
             self.hull_in(inputs.medium).acceleration(&r_nb, &nu, &tau)
         };
         let p_dot = r_nb * v_b;
-        let q_dot = quaternion_rate(q) * omega_b;
+        let q_dot = quaternion_derivative(q, &omega_b);
         dx.fixed_rows_mut::<3>(IDX_POS).copy_from(&p_dot);
         dx.fixed_rows_mut::<4>(IDX_QUAT).copy_from(&q_dot);
         dx.fixed_rows_mut::<6>(IDX_VEL).copy_from(&nu_dot);
-        dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
-            .copy_from_slice(&inputs.control_dot);
-        dx
     }
 
     /// One integrator step of size `h` from `(t, x)`, with `inputs(t_stage, x_stage)` giving the
-    /// inputs at each stage; the quaternion is renormalised afterwards.
+    /// inputs at each stage; the quaternion is renormalised afterwards. The result is that of
+    /// `tableau.step` with [`Vehicle::derivative`]; the surfaces' sin δ and cos δ are computed
+    /// once per step while the deflections stay the same from stage to stage.
     #[inline]
     pub fn step<F>(
         &self,
@@ -607,9 +641,10 @@ impl Vehicle {
     where
         F: FnMut(f64, &StateVector) -> Inputs,
     {
-        let mut next = tableau.step(t, h, x, |ts, xs| {
+        let mut trig = SurfaceTrig::new();
+        let mut next = tableau.step_into(t, h, x, |ts, xs, dx| {
             let u = inputs(ts, xs);
-            self.derivative(xs, &u)
+            self.derivative_into(xs, &u, &mut trig, dx);
         });
         normalize_quaternion(&mut next);
         next
@@ -650,7 +685,7 @@ impl Vehicle {
     /// ```
     /// Thrusters and surfaces act when their own point is below the surface, rotors (with the
     /// arms out) when theirs is above it.
-    fn blend_terms(&self, x: &StateVector, inputs: &Inputs) -> BlendTerms {
+    fn blend_terms(&self, x: &StateVector, inputs: &Inputs, trig: &mut SurfaceTrig) -> BlendTerms {
         let r_nb = rotation_from_wxyz(quaternion_of(x));
         let nu = nu_of(x);
         let (v, w) = split(&nu);
@@ -678,7 +713,8 @@ impl Vehicle {
         let rho = self.environment.water_density_kg_m3;
         for (k, sf) in self.surfaces.iter().enumerate() {
             if depth(&sf.r_cp_m()) > 0.0 {
-                terms.surfaces[k] = sf.wrench(sf.clamp(inputs.surfaces_rad[k]), &v, &w, rho);
+                let delta = sf.clamp(inputs.surfaces_rad[k]);
+                terms.surfaces[k] = sf.wrench_at(delta, trig.sin_cos(k, delta), &v, &w, rho);
             }
         }
         for (k, t) in self.thrusters.iter().enumerate() {
@@ -702,10 +738,134 @@ impl Vehicle {
     }
 }
 
+/// sin δ and cos δ of each surface's last deflection, kept over the stages of one step: the
+/// inputs usually hold a deflection for the whole step, and `sin_cos` is then done once per
+/// step rather than once per stage. A memo only: the values are those
+/// `ControlSurface::sin_cos` gives for the same δ.
+struct SurfaceTrig([Option<(f64, (f64, f64))>; MAX_SURFACES]);
+
+impl SurfaceTrig {
+    #[inline]
+    fn new() -> Self {
+        Self([None; MAX_SURFACES])
+    }
+
+    /// (sin δ, cos δ) for surface `k`.
+    #[inline]
+    fn sin_cos(&mut self, k: usize, delta_rad: f64) -> (f64, f64) {
+        match self.0[k] {
+            Some((d, sc)) if d.to_bits() == delta_rad.to_bits() => sc,
+            _ => {
+                let sc = ControlSurface::sin_cos(delta_rad);
+                self.0[k] = Some((delta_rad, sc));
+                sc
+            }
+        }
+    }
+}
+
 #[inline]
 fn split(nu: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (
         Vector3::new(nu[0], nu[1], nu[2]),
         Vector3::new(nu[3], nu[4], nu[5]),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrator::Method;
+    use proptest::prelude::*;
+
+    fn acutus() -> Vehicle {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/vehicles/acutus/vehicle.toml");
+        crate::config::load_vehicle(&path).expect("the shipped vehicle loads")
+    }
+
+    #[test]
+    fn diagonal_mass_inverse_gives_the_full_product() {
+        // The shipped vehicle (diagonal M in water and in air) and a hull with the CG off the
+        // origin (coupled M): the same accelerations as M⁻¹ times the total wrench, to the bit.
+        let offset = Hull::new(
+            RigidBody::new(
+                5.0,
+                Vector3::new(0.02, -0.01, 0.05),
+                Matrix3::from_diagonal(&Vector3::new(0.1, 0.3, 0.3)),
+                true,
+            ),
+            AddedMass::zero(),
+            Damping::zero(),
+            Restoring::new(
+                49.0,
+                50.0,
+                Vector3::new(0.02, -0.01, 0.05),
+                Vector3::zeros(),
+            ),
+        )
+        .unwrap();
+        let v = acutus();
+        assert!(v.hull().m_inv_diagonal.is_some() && v.aerial().hull().m_inv_diagonal.is_some());
+        assert!(offset.m_inv_diagonal.is_none());
+        let r_nb = rotation_from_wxyz([0.9, 0.1, -0.3, 0.2]);
+        let nu = Vector6::new(1.5, -0.2, 0.3, 0.1, -0.4, 0.25);
+        let tau = Vector6::new(3.0, 0.5, -1.0, 0.02, 0.3, -0.1);
+        for hull in [v.hull(), v.aerial().hull(), &offset] {
+            let full = hull.mass_matrix_inverse() * (tau + hull.wrench(&r_nb, &nu));
+            assert_eq!(hull.acceleration(&r_nb, &nu, &tau), full);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn step_is_the_tableau_step_of_the_derivative(
+            state in prop::array::uniform13(-0.8f64..0.8),
+            deflections in prop::array::uniform4(prop::array::uniform3(-0.7f64..0.7)),
+            same_in_every_stage in any::<bool>(),
+            medium in 0usize..3,
+            lagged in prop::array::uniform4(0.0f64..600.0),
+        ) {
+            // Vehicle::step keeps sin δ, cos δ over the stages and writes each stage in place:
+            // neither may change a bit of the result, whether the deflections stay the same
+            // from stage to stage or not, in either medium or partly immersed.
+            let v = acutus();
+            let mut x = StateVector::from_fn(|i, _| if i < 13 { state[i] } else { 0.0 });
+            x[2] += if medium == 2 { 0.0 } else { 2.0 };
+            x[3] += 1.0;
+            x[7] += 1.5;
+            normalize_quaternion(&mut x);
+            for (k, w) in lagged.iter().enumerate() {
+                x[IDX_ROTOR + k] = *w;
+            }
+            let base = Inputs {
+                medium: [Medium::Water, Medium::Air, Medium::Blend][medium],
+                rotors_on: true,
+                thrusters_v: [10.0, 0.0, 0.0, 0.0],
+                rotors_rad_s: [500.0, 520.0, 510.0, 505.0, 0.0, 0.0, 0.0, 0.0],
+                ..Inputs::default()
+            };
+            let mut stage = 0;
+            let inputs = |_: f64, _: &StateVector| {
+                let mut u = base;
+                let d = deflections[if same_in_every_stage { 0 } else { stage % 4 }];
+                u.surfaces_rad[..3].copy_from_slice(&d);
+                stage += 1;
+                u
+            };
+            let tab = Method::Rk4.tableau();
+            let fast = v.step(&tab, 0.0, 0.01, &x, inputs);
+            let mut stage = 0;
+            let mut reference = tab.step(0.0, 0.01, &x, |_, xs| {
+                let mut u = base;
+                let d = deflections[if same_in_every_stage { 0 } else { stage % 4 }];
+                u.surfaces_rad[..3].copy_from_slice(&d);
+                stage += 1;
+                v.derivative(xs, &u)
+            });
+            normalize_quaternion(&mut reference);
+            prop_assert_eq!(fast, reference);
+        }
+    }
 }
