@@ -31,7 +31,7 @@ pub struct Cli {
 pub enum Command {
     /// Run a scenario and write one CSV per case plus summary.json.
     ///
-    /// The time series go to DIR/<case>.csv (first columns t_s, x_m, ..., zeta; see
+    /// The time series go to `DIR/<case>.csv` (first columns t_s, x_m, ..., zeta; see
     /// docs/output.md), the metrics to DIR/summary.json; files appear only when complete.
     /// With --plot, the figures of `acutus plot DIR` follow.
     #[command(

@@ -8,11 +8,13 @@ use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn root() -> &'static Path {
+/// The crate's root directory (where `data/` is).
+pub(crate) fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn acutus<I, S>(args: I) -> Output
+/// Runs the built binary from the crate's root with `args`.
+pub(crate) fn acutus<I, S>(args: I) -> Output
 where
     I: IntoIterator<Item = S>,
     S: AsRef<OsStr>,

@@ -4,23 +4,9 @@
 
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn acutus<I, S>(args: I) -> Output
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<OsStr>,
-{
-    Command::new(env!("CARGO_BIN_EXE_acutus"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("the acutus binary runs")
-}
+use super::cli::acutus;
 
 fn assert_ok(o: &Output) {
     assert_eq!(
