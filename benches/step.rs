@@ -86,7 +86,12 @@ fn acutus_steps(c: &mut Criterion) {
     let mut water = Inputs::default();
     water.surfaces_rad[..3].copy_from_slice(&[0.2, -0.05, -0.05]);
     water.thrusters_v[0] = 12.0;
+    // Inputs held over the step (the scenarios' default, `Vehicle::step_held`), and the same
+    // inputs through the per-stage closure of `Vehicle::step` (input_timing = "stage").
     c.bench_function("step/acutus_underwater_rk4", |b| {
+        b.iter(|| vehicle.step_held(&tab, 1.0, 0.01, black_box(&x), black_box(&water)))
+    });
+    c.bench_function("step/acutus_underwater_rk4_stage_inputs", |b| {
         b.iter(|| vehicle.step(&tab, 1.0, 0.01, black_box(&x), |_, _| black_box(water)))
     });
     let mut air = Inputs {
@@ -96,6 +101,9 @@ fn acutus_steps(c: &mut Criterion) {
     };
     air.rotors_rad_s[..4].copy_from_slice(&[540.0, 560.0, 550.0, 545.0]);
     c.bench_function("step/acutus_air_rk4", |b| {
+        b.iter(|| vehicle.step_held(&tab, 1.0, 0.004, black_box(&x), black_box(&air)))
+    });
+    c.bench_function("step/acutus_air_rk4_stage_inputs", |b| {
         b.iter(|| vehicle.step(&tab, 1.0, 0.004, black_box(&x), |_, _| black_box(air)))
     });
 }

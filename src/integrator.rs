@@ -133,26 +133,59 @@ impl ButcherTableau {
         t: f64,
         h: f64,
         x: &SVector<f64, N>,
+        f: F,
+    ) -> SVector<f64, N>
+    where
+        F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
+    {
+        self.step_prefix(t, h, x, N, f)
+    }
+
+    /// [`ButcherTableau::step_into`] on the first `n` components of the state only, the others
+    /// carried over from `x` unchanged: for states whose derivative is known to be zero beyond
+    /// `n` (a vehicle's unused actuator and controller slots). The first `n` components are
+    /// those of the full step, bit for bit; the full step would add h Σ b_i · 0 to the others,
+    /// which changes nothing but the sign of a negative zero. `f` sees the stage state with its
+    /// tail equal to `x`'s.
+    ///
+    /// Each update is `y += (h a) k`, the sum nalgebra's `axpy(h a, k, 1)`
+    /// evaluates, over contiguous slices (which the compiler vectorises).
+    #[inline]
+    pub(crate) fn step_prefix<const N: usize, F>(
+        &self,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        n: usize,
         mut f: F,
     ) -> SVector<f64, N>
     where
         F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
     {
+        let n = n.min(N);
+        let x0 = &x.as_slice()[..n];
         let mut k = [SVector::<f64, N>::zeros(); MAX_STAGES];
+        let mut xi = *x;
         for i in 0..self.stages {
             let (done, rest) = k.split_at_mut(i);
-            let mut xi = *x;
+            if i > 0 {
+                xi.as_mut_slice()[..n].copy_from_slice(x0);
+            }
             for (j, kj) in done.iter().enumerate() {
                 let a = self.a[i][j];
                 if a != 0.0 {
-                    xi.axpy(h * a, kj, 1.0);
+                    axpy(h * a, &kj.as_slice()[..n], &mut xi.as_mut_slice()[..n]);
                 }
             }
             f(t + self.c[i] * h, &xi, &mut rest[0]);
         }
         let mut out = *x;
         for (i, ki) in k.iter().enumerate().take(self.stages) {
-            out.axpy(h * self.b[i], ki, 1.0);
+            axpy(
+                h * self.b[i],
+                &ki.as_slice()[..n],
+                &mut out.as_mut_slice()[..n],
+            );
         }
         out
     }
@@ -163,6 +196,14 @@ impl ButcherTableau {
         let rows = (0..self.stages)
             .all(|i| (self.a[i][..i].iter().sum::<f64>() - self.c[i]).abs() < 1e-15);
         (sb - 1.0).abs() < 1e-15 && rows
+    }
+}
+
+/// y ← a k + y, element by element.
+#[inline(always)]
+fn axpy(a: f64, k: &[f64], y: &mut [f64]) {
+    for (y, &d) in y.iter_mut().zip(k) {
+        *y += a * d;
     }
 }
 

@@ -94,6 +94,19 @@ fn vehicle_step_allocates_nothing() {
         // The loop did real work (not optimised away, state still finite and moving).
         assert!(x_end.iter().all(|v| v.is_finite()));
         assert_ne!(x_end, x0);
+        // The held-input step.
+        let (n, x_end) = allocations_in(|| {
+            for k in 0..10_000 {
+                let u = Inputs {
+                    wrench_b: Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.1 * (k % 7) as f64),
+                    ..Inputs::default()
+                };
+                x = vehicle.step_held(&tab, k as f64 * h, h, black_box(&x), &u);
+            }
+            x
+        });
+        assert_eq!(n, 0, "{m}: {n} allocations in 10 000 held-input steps");
+        assert!(x_end.iter().all(|v| v.is_finite()));
     }
     let (n, _) = allocations_in(|| black_box(vehicle.derivative(&x0, &Inputs::default())));
     assert_eq!(n, 0);

@@ -337,14 +337,49 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> SurfaceLoads {
-        self.loads_turned(Turn::new(delta_rad), v_b, omega_b, rho)
+        let pose = self.pose(delta_rad, Self::sin_cos(delta_rad));
+        self.loads_posed(&pose, v_b, omega_b, rho)
     }
 
-    /// [`ControlSurface::loads`] with the deflection's sine and cosine already known.
+    /// The plate at deflection `delta_rad` (already clamped), given its
+    /// `sin_cos = ControlSurface::sin_cos(delta_rad)`: chord ĉ = R(ĥ, δ) x̂_b, normal
+    /// n̂ = ĥ × ĉ and, unless it follows the flow, the centre of pressure. These depend on δ
+    /// alone, so a vehicle computes them once per step while the deflection is held.
+    #[inline]
+    pub(crate) fn pose(&self, delta_rad: f64, (sin, cos): (f64, f64)) -> SurfacePose {
+        let delta = Turn {
+            angle: delta_rad,
+            sin,
+            cos,
+        };
+        // The one sin_cos of δ serves the chord and (CpArm::Deflection) the lever arm.
+        let chord = self.turn.x_axis(delta);
+        let normal = self.hinge.into_inner().cross(&chord);
+        let r_cp = if self.arm_m == Vector3::zeros() {
+            Some(self.r_hinge_m)
+        } else {
+            match self.arm_rotation {
+                CpArm::Deflection => {
+                    Some(self.r_hinge_m + self.turn.rotate(delta, &chord, &self.arm_m))
+                }
+                CpArm::FlowAngleEq9 => None,
+            }
+        };
+        SurfacePose {
+            delta,
+            chord,
+            normal,
+            r_cp,
+        }
+    }
+
+    /// [`ControlSurface::loads`] with the plate's pose already known. Always inlined:
+    /// returned through memory, the vectors are written and read back in pieces of different
+    /// widths, which stalls the reads.
     #[inline(always)]
-    fn loads_turned(
+    fn loads_posed(
         &self,
-        delta: Turn,
+        pose: &SurfacePose,
         v_b: &Vector3<f64>,
         omega_b: &Vector3<f64>,
         rho: f64,
@@ -362,10 +397,8 @@ impl ControlSurface {
         }
         let speed = speed2.sqrt();
         let dir = v_p / speed;
-        // The one sin_cos of δ serves the chord and (CpArm::Deflection) the lever arm.
-        let chord = self.turn.x_axis(delta);
-        let normal = h.cross(&chord);
-        let (vc, vn) = (v_p.dot(&chord), v_p.dot(&normal));
+        let (chord, normal) = (&pose.chord, &pose.normal);
+        let (vc, vn) = (v_p.dot(chord), v_p.dot(normal));
         let alpha = vn.abs().atan2(vc.abs());
         let c = self.coefficients.locate(alpha);
         let q = 0.5 * rho * self.area_m2 * speed2;
@@ -374,10 +407,14 @@ impl ControlSurface {
         // l̂ ⟂ flow in the section plane, on the side opposite the flow's normal component
         // (the water pushes the plate that way).
         let l_raw = h.cross(&dir);
-        let side = l_raw.dot(&normal) * vn;
+        let side = l_raw.dot(normal) * vn;
         let l_hat = if side > 0.0 { -l_raw } else { l_raw };
         let f = -drag * dir + lift * l_hat;
-        let m = self.r_cp_turned(delta, &chord, &v_p).cross(&f);
+        let r_cp = match pose.r_cp {
+            Some(r) => r,
+            None => self.r_cp_turned(pose.delta, chord, &v_p),
+        };
+        let m = r_cp.cross(&f);
         SurfaceLoads {
             speed_m_s: speed,
             alpha_rad: alpha,
@@ -387,7 +424,7 @@ impl ControlSurface {
         }
     }
 
-    /// The wrench alone (the hot-loop entry point).
+    /// The wrench alone.
     #[inline]
     pub fn wrench(
         &self,
@@ -399,7 +436,7 @@ impl ControlSurface {
         self.loads(delta_rad, v_b, omega_b, rho).wrench
     }
 
-    /// (sin δ, cos δ) as [`ControlSurface::wrench_at`] takes them: (0, 1) at δ = 0, where
+    /// (sin δ, cos δ) as [`ControlSurface::pose`] takes them: (0, 1) at δ = 0, where
     /// the rotation is exactly the identity (as nalgebra's `Rotation3::from_axis_angle` makes
     /// it) and no trigonometry is needed.
     #[inline]
@@ -411,23 +448,52 @@ impl ControlSurface {
         }
     }
 
-    /// [`ControlSurface::wrench`] with `sin_cos = ControlSurface::sin_cos(delta_rad)` already
-    /// known (the vehicle keeps it over the stages of a step).
+    /// [`ControlSurface::wrench`] at a pose from [`ControlSurface::pose`] (the hot-loop entry
+    /// point).
     #[inline]
-    pub(crate) fn wrench_at(
+    pub(crate) fn wrench_posed(
         &self,
-        delta_rad: f64,
-        (sin, cos): (f64, f64),
+        pose: &SurfacePose,
         v_b: &Vector3<f64>,
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> Vector6<f64> {
-        let delta = Turn {
-            angle: delta_rad,
-            sin,
-            cos,
-        };
-        self.loads_turned(delta, v_b, omega_b, rho).wrench
+        self.loads_posed(pose, v_b, omega_b, rho).wrench
+    }
+}
+
+/// A control surface at one deflection: what [`ControlSurface::pose`] computes from δ alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SurfacePose {
+    delta: Turn,
+    chord: Vector3<f64>,
+    normal: Vector3<f64>,
+    // None when the arm turns with the flow (CpArm::FlowAngleEq9): found per evaluation.
+    r_cp: Option<Vector3<f64>>,
+}
+
+impl SurfacePose {
+    /// The deflection δ, rad.
+    #[inline]
+    pub(crate) fn delta_rad(&self) -> f64 {
+        self.delta.angle
+    }
+}
+
+impl Default for SurfacePose {
+    /// The undeflected plate of a surface with a fixed centre of pressure at the origin (a
+    /// filler for unused slots).
+    fn default() -> Self {
+        Self {
+            delta: Turn {
+                angle: 0.0,
+                sin: 0.0,
+                cos: 1.0,
+            },
+            chord: Vector3::x(),
+            normal: Vector3::zeros(),
+            r_cp: Some(Vector3::zeros()),
+        }
     }
 }
 
@@ -530,7 +596,7 @@ mod tests {
             let fast = s.loads(delta, &v, &w, 1000.0);
             prop_assert_eq!(fast, loads_with_nalgebra(&s, delta, &v, &w, 1000.0));
             let sc = ControlSurface::sin_cos(delta);
-            prop_assert_eq!(s.wrench_at(delta, sc, &v, &w, 1000.0), fast.wrench);
+            prop_assert_eq!(s.wrench_posed(&s.pose(delta, sc), &v, &w, 1000.0), fast.wrench);
             let v_p = v - s.hinge() * s.hinge().dot(&v);
             let reference = if arm == Vector3::zeros() {
                 Vector3::from(r_hinge)

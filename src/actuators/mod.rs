@@ -6,6 +6,7 @@ mod control_surface;
 mod rotor;
 mod thruster;
 
+pub(crate) use control_surface::SurfacePose;
 pub use control_surface::{ControlSurface, CpArm, SurfaceKind, SurfaceLoads};
 pub use rotor::{Rotor, RotorCurve};
 pub use thruster::Thruster;

@@ -268,7 +268,7 @@ fn advance<D: Driver>(
     match timing {
         InputTiming::Held => {
             let u = driver.inputs(t, x);
-            vehicle.step(tableau, t, h, x, |_, _| u)
+            vehicle.step_held(tableau, t, h, x, &u)
         }
         InputTiming::Stage => vehicle.step(tableau, t, h, x, |ts, xs| {
             if ts > t {

@@ -9,7 +9,9 @@ pub use state::{
 };
 pub(crate) use state::{nu_of, quaternion_of};
 
-use crate::actuators::{ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, Thruster};
+use crate::actuators::{
+    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, SurfacePose, Thruster,
+};
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::integrator::ButcherTableau;
 use crate::math::{quaternion_derivative, rotation_from_wxyz};
@@ -489,7 +491,7 @@ impl Vehicle {
             Medium::Air if inputs.rotors_on => loads.rotors = self.rotor_wrench(x, inputs, &w),
             Medium::Air => {}
             Medium::Blend => {
-                let b = self.blend_terms(x, inputs, &mut SurfaceTrig::new());
+                let b = self.blend_terms(x, &Prepared::new(self, inputs));
                 loads.coriolis = -b.coriolis;
                 loads.damping = -b.damping;
                 loads.restoring = -b.restoring;
@@ -520,16 +522,28 @@ impl Vehicle {
         tau + Vector6::new(0.0, 0.0, 0.0, g.x, g.y, g.z)
     }
 
+    /// [`Vehicle::rotor_wrench`] with prepared inputs.
+    #[inline]
+    fn rotor_wrench_prepared(
+        &self,
+        x: &StateVector,
+        p: &Prepared,
+        omega_b: &Vector3<f64>,
+    ) -> Vector6<f64> {
+        let mut tau = Vector6::zeros();
+        let mut h = Vector3::zeros();
+        for (k, r) in self.aerial.rotors.iter().enumerate() {
+            let w = p.rotor_speed(r, k, x);
+            tau += r.wrench(w);
+            h += r.angular_momentum(w);
+        }
+        let g = -omega_b.cross(&h);
+        tau + Vector6::new(0.0, 0.0, 0.0, g.x, g.y, g.z)
+    }
+
     #[inline]
     fn external_wrench(&self, r_nb: &Matrix3<f64>, inputs: &Inputs) -> Vector6<f64> {
-        // Without a NED wrench (the usual case) the rotated part is zero and adds nothing.
-        if inputs.wrench_n == Vector6::zeros() {
-            return inputs.wrench_b;
-        }
-        let r_bn = r_nb.transpose();
-        let f_b = r_bn * inputs.wrench_n.fixed_rows::<3>(0);
-        let m_b = r_bn * inputs.wrench_n.fixed_rows::<3>(3);
-        inputs.wrench_b + Vector6::new(f_b.x, f_b.y, f_b.z, m_b.x, m_b.y, m_b.z)
+        external_wrench(r_nb, &inputs.wrench_b, &inputs.wrench_n)
     }
 
     /// The state derivative ẋ = f(x, inputs): pure, allocation-free.
@@ -547,42 +561,34 @@ impl Vehicle {
     #[inline]
     pub fn derivative(&self, x: &StateVector, inputs: &Inputs) -> StateVector {
         let mut dx = StateVector::zeros();
-        self.derivative_into(x, inputs, &mut SurfaceTrig::new(), &mut dx);
+        self.derivative_into(x, &Prepared::new(self, inputs), &mut dx);
         dx
     }
 
-    /// [`Vehicle::derivative`] written into `dx`, which must hold zeros on entry (the slots of
-    /// absent actuator lags stay zero), taking the surfaces' sin δ and cos δ from `trig` when
-    /// it holds them for the same δ (the stages of one step).
+    /// [`Vehicle::derivative`] with prepared inputs, written into `dx`, which must hold zeros
+    /// on entry (the slots of absent actuator lags stay zero).
     #[inline]
-    fn derivative_into(
-        &self,
-        x: &StateVector,
-        inputs: &Inputs,
-        trig: &mut SurfaceTrig,
-        dx: &mut StateVector,
-    ) {
+    fn derivative_into(&self, x: &StateVector, p: &Prepared, dx: &mut StateVector) {
         let q = quaternion_of(x);
         let r_nb = rotation_from_wxyz(q);
         let nu = nu_of(x);
         let (v_b, omega_b) = split(&nu);
-        let mut tau = self.external_wrench(&r_nb, inputs);
+        let mut tau = external_wrench(&r_nb, &p.wrench_b, &p.wrench_n);
         debug_assert!(
             dx.iter().all(|&v| v == 0.0),
             "derivative_into needs a zeroed dx"
         );
-        match inputs.medium {
+        match p.medium {
             Medium::Water => {
                 let rho = self.environment.water_density_kg_m3;
                 for (k, s) in self.surfaces.iter().enumerate() {
-                    let delta = s.clamp(inputs.surfaces_rad[k]);
-                    tau += s.wrench_at(delta, trig.sin_cos(k, delta), &v_b, &omega_b, rho);
+                    tau += s.wrench_posed(&p.surfaces[k], &v_b, &omega_b, rho);
                 }
                 for (k, t) in self.thrusters.iter().enumerate() {
-                    tau += t.wrench(self.thruster_voltage(k, x, inputs));
+                    tau += p.thruster_wrench(t, k, x);
                 }
             }
-            Medium::Air if inputs.rotors_on => tau += self.rotor_wrench(x, inputs, &omega_b),
+            Medium::Air if p.rotors_on => tau += self.rotor_wrench_prepared(x, p, &omega_b),
             Medium::Air => {}
             Medium::Blend => {}
         }
@@ -590,22 +596,22 @@ impl Vehicle {
         for (k, t) in self.thrusters.iter().enumerate() {
             if t.time_constant_s() > 0.0 {
                 let i = Self::thruster_state_index(k);
-                dx[i] = (t.clamp(inputs.thrusters_v[k]) - x[i]) / t.time_constant_s();
+                dx[i] = (p.thrusters_v[k] - x[i]) / t.time_constant_s();
             }
         }
         for (k, r) in self.aerial.rotors.iter().enumerate() {
             if r.time_constant_s() > 0.0 {
                 let i = IDX_ROTOR + k;
-                dx[i] = (r.clamp(inputs.rotors_rad_s[k]) - x[i]) / r.time_constant_s();
+                dx[i] = (p.rotors_rad_s[k] - x[i]) / r.time_constant_s();
             }
         }
         dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
-            .copy_from_slice(&inputs.control_dot);
-        if inputs.frozen {
+            .copy_from_slice(&p.control_dot);
+        if p.frozen {
             return;
         }
-        let nu_dot = if inputs.medium == Medium::Blend {
-            let b = self.blend_terms(x, inputs, trig);
+        let nu_dot = if p.medium == Medium::Blend {
+            let b = self.blend_terms(x, p);
             let total = tau - b.coriolis - b.damping - b.restoring
                 + b.surfaces.iter().sum::<Vector6<f64>>()
                 + b.thrusters.iter().sum::<Vector6<f64>>()
@@ -616,7 +622,7 @@ impl Vehicle {
                 None => Vector6::repeat(f64::NAN),
             }
         } else {
-            self.hull_in(inputs.medium).acceleration(&r_nb, &nu, &tau)
+            self.hull_in(p.medium).acceleration(&r_nb, &nu, &tau)
         };
         let p_dot = r_nb * v_b;
         let q_dot = quaternion_derivative(q, &omega_b);
@@ -627,8 +633,10 @@ impl Vehicle {
 
     /// One integrator step of size `h` from `(t, x)`, with `inputs(t_stage, x_stage)` giving the
     /// inputs at each stage; the quaternion is renormalised afterwards. The result is that of
-    /// `tableau.step` with [`Vehicle::derivative`]; the surfaces' sin δ and cos δ are computed
-    /// once per step while the deflections stay the same from stage to stage.
+    /// `tableau.step` with [`Vehicle::derivative`]; each surface's pose (sin δ, cos δ, chord,
+    /// centre of pressure) is computed once per step while its deflection stays the same from
+    /// stage to stage. For inputs held over the whole step, [`Vehicle::step_held`] gives the
+    /// same result for less work.
     #[inline]
     pub fn step<F>(
         &self,
@@ -641,13 +649,59 @@ impl Vehicle {
     where
         F: FnMut(f64, &StateVector) -> Inputs,
     {
-        let mut trig = SurfaceTrig::new();
+        let mut p = Prepared::empty();
         let mut next = tableau.step_into(t, h, x, |ts, xs, dx| {
-            let u = inputs(ts, xs);
-            self.derivative_into(xs, &u, &mut trig, dx);
+            p.update(self, &inputs(ts, xs));
+            self.derivative_into(xs, &p, dx);
         });
         normalize_quaternion(&mut next);
         next
+    }
+
+    /// [`Vehicle::step`] with the same `inputs` at every stage (inputs held over the step, the
+    /// scenarios' default): the commands are clamped, the surface poses and the wrench of each
+    /// thruster without a lag are computed once, and the integrator updates only the state slots
+    /// whose derivative can be nonzero (the rigid body, the actuator lags present, the
+    /// controller slots with a nonzero `control_dot`). The result equals
+    /// `self.step(tableau, t, h, x, |_, _| *inputs)` (the unused slots are carried over
+    /// unchanged, where the full update adds zeros).
+    #[inline]
+    pub fn step_held(
+        &self,
+        tableau: &ButcherTableau,
+        t: f64,
+        h: f64,
+        x: &StateVector,
+        inputs: &Inputs,
+    ) -> StateVector {
+        let mut p = Prepared::empty();
+        p.update(self, inputs);
+        let live = self.live_slots(&p);
+        let mut next =
+            tableau.step_prefix(t, h, x, live, |_, xs, dx| self.derivative_into(xs, &p, dx));
+        normalize_quaternion(&mut next);
+        next
+    }
+
+    /// One past the last state slot whose derivative can be nonzero with inputs `p`.
+    #[inline]
+    fn live_slots(&self, p: &Prepared) -> usize {
+        let mut n = IDX_AUX;
+        for (k, t) in self.thrusters.iter().enumerate() {
+            if t.time_constant_s() > 0.0 {
+                n = n.max(Self::thruster_state_index(k) + 1);
+            }
+        }
+        for (k, r) in self.aerial.rotors.iter().enumerate() {
+            if r.time_constant_s() > 0.0 {
+                n = n.max(IDX_ROTOR + k + 1);
+            }
+        }
+        // NaN counts as nonzero: it must reach the state.
+        if let Some(j) = p.control_dot.iter().rposition(|&d| d != 0.0) {
+            n = n.max(IDX_CONTROL + j + 1);
+        }
+        n
     }
 
     /// Kinetic energy of the body and the entrained fluid, ½ νᵀ M ν, J (Fossen 2021, eq. 6.3).
@@ -685,7 +739,7 @@ impl Vehicle {
     /// ```
     /// Thrusters and surfaces act when their own point is below the surface, rotors (with the
     /// arms out) when theirs is above it.
-    fn blend_terms(&self, x: &StateVector, inputs: &Inputs, trig: &mut SurfaceTrig) -> BlendTerms {
+    fn blend_terms(&self, x: &StateVector, p: &Prepared) -> BlendTerms {
         let r_nb = rotation_from_wxyz(quaternion_of(x));
         let nu = nu_of(x);
         let (v, w) = split(&nu);
@@ -713,19 +767,18 @@ impl Vehicle {
         let rho = self.environment.water_density_kg_m3;
         for (k, sf) in self.surfaces.iter().enumerate() {
             if depth(&sf.r_cp_m()) > 0.0 {
-                let delta = sf.clamp(inputs.surfaces_rad[k]);
-                terms.surfaces[k] = sf.wrench_at(delta, trig.sin_cos(k, delta), &v, &w, rho);
+                terms.surfaces[k] = sf.wrench_posed(&p.surfaces[k], &v, &w, rho);
             }
         }
         for (k, t) in self.thrusters.iter().enumerate() {
             if depth(&t.r_m()) > 0.0 {
-                terms.thrusters[k] = t.wrench(self.thruster_voltage(k, x, inputs));
+                terms.thrusters[k] = p.thruster_wrench(t, k, x);
             }
         }
-        if inputs.rotors_on {
+        if p.rotors_on {
             let mut h = Vector3::zeros();
             for (k, r) in self.aerial.rotors.iter().enumerate() {
-                let speed = self.rotor_speed(k, x, inputs);
+                let speed = p.rotor_speed(r, k, x);
                 h += r.angular_momentum(speed);
                 if depth(&r.r_m()) < 0.0 {
                     terms.rotors += r.wrench(speed);
@@ -738,30 +791,125 @@ impl Vehicle {
     }
 }
 
-/// sin δ and cos δ of each surface's last deflection, kept over the stages of one step: the
-/// inputs usually hold a deflection for the whole step, and `sin_cos` is then done once per
-/// step rather than once per stage. A memo only: the values are those
-/// `ControlSurface::sin_cos` gives for the same δ.
-struct SurfaceTrig([Option<(f64, (f64, f64))>; MAX_SURFACES]);
+/// The inputs of one derivative with what depends on them alone worked out: the commands
+/// clamped to their ranges, each control surface's pose at its deflection
+/// ([`ControlSurface::pose`]) and the wrench of each thruster without a lag. Built once per
+/// step by [`Vehicle::step_held`] and once per stage by [`Vehicle::step`] (which reuses the
+/// previous stage's surface poses while a deflection stays the same). Values are those the
+/// derivative would compute from the raw inputs, bit for bit.
+#[derive(Debug, Clone, Copy)]
+struct Prepared {
+    medium: Medium,
+    frozen: bool,
+    rotors_on: bool,
+    wrench_b: Vector6<f64>,
+    wrench_n: Vector6<f64>,
+    // Filled when the surfaces and thrusters can act (medium water or blend).
+    wet: bool,
+    surfaces: [SurfacePose; MAX_SURFACES],
+    thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
+    thrusters_v: [f64; MAX_THRUSTERS],
+    rotors_rad_s: [f64; MAX_ROTORS],
+    control_dot: [f64; CONTROL_DIM],
+}
 
-impl SurfaceTrig {
+impl Prepared {
+    /// Nothing prepared yet.
     #[inline]
-    fn new() -> Self {
-        Self([None; MAX_SURFACES])
+    fn empty() -> Self {
+        Self {
+            medium: Medium::Water,
+            frozen: false,
+            rotors_on: false,
+            wrench_b: Vector6::zeros(),
+            wrench_n: Vector6::zeros(),
+            wet: false,
+            surfaces: [SurfacePose::default(); MAX_SURFACES],
+            thruster_wrench: [Vector6::zeros(); MAX_THRUSTERS],
+            thrusters_v: [0.0; MAX_THRUSTERS],
+            rotors_rad_s: [0.0; MAX_ROTORS],
+            control_dot: [0.0; CONTROL_DIM],
+        }
     }
 
-    /// (sin δ, cos δ) for surface `k`.
+    /// `inputs` prepared for vehicle `v`.
     #[inline]
-    fn sin_cos(&mut self, k: usize, delta_rad: f64) -> (f64, f64) {
-        match self.0[k] {
-            Some((d, sc)) if d.to_bits() == delta_rad.to_bits() => sc,
-            _ => {
-                let sc = ControlSurface::sin_cos(delta_rad);
-                self.0[k] = Some((delta_rad, sc));
-                sc
+    fn new(v: &Vehicle, inputs: &Inputs) -> Self {
+        let mut p = Self::empty();
+        p.update(v, inputs);
+        p
+    }
+
+    /// Prepares `u` in place, keeping the surface poses already held for a deflection that
+    /// has not changed (bit for bit).
+    #[inline]
+    fn update(&mut self, v: &Vehicle, u: &Inputs) {
+        let had_poses = self.wet;
+        self.medium = u.medium;
+        self.frozen = u.frozen;
+        self.rotors_on = u.rotors_on;
+        self.wrench_b = u.wrench_b;
+        self.wrench_n = u.wrench_n;
+        self.wet = u.medium != Medium::Air;
+        self.control_dot = u.control_dot;
+        for (k, t) in v.thrusters.iter().enumerate() {
+            self.thrusters_v[k] = t.clamp(u.thrusters_v[k]);
+        }
+        for (k, r) in v.aerial.rotors.iter().enumerate() {
+            self.rotors_rad_s[k] = r.clamp(u.rotors_rad_s[k]);
+        }
+        if self.wet {
+            for (k, s) in v.surfaces.iter().enumerate() {
+                let delta = s.clamp(u.surfaces_rad[k]);
+                let pose = &mut self.surfaces[k];
+                if !(had_poses && pose.delta_rad().to_bits() == delta.to_bits()) {
+                    *pose = s.pose(delta, ControlSurface::sin_cos(delta));
+                }
+            }
+            for (k, t) in v.thrusters.iter().enumerate() {
+                if t.time_constant_s() <= 0.0 {
+                    self.thruster_wrench[k] = t.wrench(self.thrusters_v[k]);
+                }
             }
         }
     }
+
+    /// Thruster k's wrench: at its lagged voltage (a state) or its clamped command.
+    #[inline]
+    fn thruster_wrench(&self, t: &Thruster, k: usize, x: &StateVector) -> Vector6<f64> {
+        if t.time_constant_s() > 0.0 {
+            t.wrench(x[Vehicle::thruster_state_index(k)])
+        } else {
+            self.thruster_wrench[k]
+        }
+    }
+
+    /// Rotor k's speed: its lagged state or its clamped command, rad/s.
+    #[inline]
+    fn rotor_speed(&self, r: &Rotor, k: usize, x: &StateVector) -> f64 {
+        if r.time_constant_s() > 0.0 {
+            x[IDX_ROTOR + k]
+        } else {
+            self.rotors_rad_s[k]
+        }
+    }
+}
+
+/// The external wrench in {b}: τ_ext,b + [R_nbᵀ f_ext,n ; R_nbᵀ m_ext,n].
+#[inline]
+fn external_wrench(
+    r_nb: &Matrix3<f64>,
+    wrench_b: &Vector6<f64>,
+    wrench_n: &Vector6<f64>,
+) -> Vector6<f64> {
+    // Without a NED wrench (the usual case) the rotated part is zero and adds nothing.
+    if *wrench_n == Vector6::zeros() {
+        return *wrench_b;
+    }
+    let r_bn = r_nb.transpose();
+    let f_b = r_bn * wrench_n.fixed_rows::<3>(0);
+    let m_b = r_bn * wrench_n.fixed_rows::<3>(3);
+    wrench_b + Vector6::new(f_b.x, f_b.y, f_b.z, m_b.x, m_b.y, m_b.z)
 }
 
 #[inline]
@@ -782,6 +930,23 @@ mod tests {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("data/vehicles/acutus/vehicle.toml");
         crate::config::load_vehicle(&path).expect("the shipped vehicle loads")
+    }
+
+    /// The shipped vehicle with a first-order lag of 0.15 s on its thruster.
+    fn acutus_with_lagged_thruster() -> Vehicle {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/vehicles/acutus/vehicle.toml");
+        let text = std::fs::read_to_string(&path)
+            .expect("the shipped vehicle")
+            .replace(
+                "max_command_v = 16.0",
+                "max_command_v = 16.0\ntime_constant_s = 0.15",
+            );
+        let src = crate::config::Source::from_text(&path, text);
+        let cfg: crate::config::VehicleConfig = src.parse().expect("parses");
+        let v = cfg.build(&src).expect("builds");
+        assert_eq!(v.thrusters()[0].time_constant_s(), 0.15);
+        v
     }
 
     #[test]
@@ -866,6 +1031,54 @@ mod tests {
             });
             normalize_quaternion(&mut reference);
             prop_assert_eq!(fast, reference);
+        }
+
+        #[test]
+        fn held_step_is_the_step_with_constant_inputs(
+            state in prop::array::uniform13(-0.8f64..0.8),
+            deflections in prop::array::uniform3(-0.7f64..0.7),
+            medium in 0usize..3,
+            lagged in prop::array::uniform4(0.0f64..600.0),
+            flags in prop::array::uniform3(any::<bool>()),
+            control_slot in prop::option::of(0usize..CONTROL_DIM),
+            wrench_n in prop::option::of(prop::array::uniform6(-5.0f64..5.0)),
+        ) {
+            // Vehicle::step_held prepares the inputs once and skips the slots whose derivative
+            // is zero: the result must be that of the general step, to the bit, in every medium,
+            // rotors on or off, frozen or not, with a controller slot moving or not, with and
+            // without a lagged thruster.
+            let v = if flags[2] { acutus_with_lagged_thruster() } else { acutus() };
+            let mut x = StateVector::from_fn(|i, _| if i < 13 { state[i] } else { 0.0 });
+            x[2] += if medium == 2 { 0.0 } else { 2.0 };
+            x[3] += 1.0;
+            x[7] += 1.5;
+            x[IDX_AUX] = 4.0;
+            x[IDX_CONTROL + 3] = 0.25;
+            normalize_quaternion(&mut x);
+            for (k, w) in lagged.iter().enumerate() {
+                x[IDX_ROTOR + k] = *w;
+            }
+            let mut u = Inputs {
+                medium: [Medium::Water, Medium::Air, Medium::Blend][medium],
+                rotors_on: flags[0],
+                frozen: flags[1],
+                thrusters_v: [10.0, 0.0, 0.0, 0.0],
+                rotors_rad_s: [500.0, 520.0, 510.0, 505.0, 0.0, 0.0, 0.0, 0.0],
+                ..Inputs::default()
+            };
+            u.surfaces_rad[..3].copy_from_slice(&deflections);
+            if let Some(j) = control_slot {
+                u.control_dot[j] = -0.75;
+            }
+            if let Some(w) = wrench_n {
+                u.wrench_n = Vector6::from(w);
+            }
+            for m in crate::integrator::Method::ALL {
+                let tab = m.tableau();
+                let held = v.step_held(&tab, 0.0, 0.01, &x, &u);
+                let general = v.step(&tab, 0.0, 0.01, &x, |_, _| u);
+                prop_assert_eq!(held, general);
+            }
         }
     }
 }
