@@ -1,7 +1,7 @@
 //! A control surface (rudder or flap) as a flat plate with tabulated lift and drag
 //! coefficients: the paper's eq. (2)-(9) written in 3-D.
 
-use crate::math::Table;
+use crate::math::{Table, atan2_first_quadrant};
 use nalgebra::{Unit, Vector3, Vector6};
 use serde::Deserialize;
 
@@ -399,7 +399,7 @@ impl ControlSurface {
         let dir = v_p / speed;
         let (chord, normal) = (&pose.chord, &pose.normal);
         let (vc, vn) = (v_p.dot(chord), v_p.dot(normal));
-        let alpha = vn.abs().atan2(vc.abs());
+        let alpha = atan2_first_quadrant(vn.abs(), vc.abs());
         let c = self.coefficients.locate(alpha);
         let q = 0.5 * rho * self.area_m2 * speed2;
         let drag = q * self.coefficients.value(c, self.cd_col);
@@ -530,7 +530,9 @@ mod tests {
         let chord = Rotation3::from_axis_angle(&s.hinge, delta_rad) * Vector3::x();
         let normal = h.cross(&chord);
         let (vc, vn) = (v_p.dot(&chord), v_p.dot(&normal));
-        let alpha = vn.abs().atan2(vc.abs());
+        // The same arctangent as the fast path (checked against the C library's in
+        // math::angle): this reference is about the rotations.
+        let alpha = crate::math::atan2_first_quadrant(vn.abs(), vc.abs());
         let c = s.coefficients.locate(alpha);
         let q = 0.5 * rho * s.area_m2 * speed2;
         let drag = q * s.coefficients.value(c, s.cd_col);

@@ -6,8 +6,11 @@
 //! `R_nb` maps body coordinates to NED, `v_n = R_nb v_b`. Euler angles are the ZYX (yaw-pitch-roll)
 //! sequence: `R_nb = R_z(ψ) R_y(θ) R_x(φ)`.
 
+mod angle;
 mod rotation;
 mod table;
+
+pub use angle::atan2_first_quadrant;
 
 pub use rotation::{Attitude, EulerZyx, j_euler, j_quaternion, quaternion_rate, ssa, t_euler};
 pub(crate) use rotation::{down_in_body, quaternion_derivative, rotation_from_wxyz};
