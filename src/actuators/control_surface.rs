@@ -365,11 +365,31 @@ impl ControlSurface {
                 CpArm::FlowAngleEq9 => None,
             }
         };
+        // With the hinge normal to body x the chord stays in the section plane, and the flow
+        // can be resolved on (ĉ, n̂) directly (see `loads_in_plane`); the arm must not follow
+        // the flow.
+        let plane = match r_cp {
+            Some(r) if self.hinge.x == 0.0 => {
+                let flow = if self.rotational_flow {
+                    (self.r_cp_m.cross(&chord), self.r_cp_m.cross(&normal))
+                } else {
+                    (Vector3::zeros(), Vector3::zeros())
+                };
+                Some(PlaneFrame {
+                    flow_c: flow.0,
+                    flow_n: flow.1,
+                    arm_c: r.cross(&chord),
+                    arm_n: r.cross(&normal),
+                })
+            }
+            _ => None,
+        };
         SurfacePose {
             delta,
             chord,
             normal,
             r_cp,
+            plane,
         }
     }
 
@@ -378,6 +398,76 @@ impl ControlSurface {
     /// widths, which stalls the reads.
     #[inline(always)]
     fn loads_posed(
+        &self,
+        pose: &SurfacePose,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> SurfaceLoads {
+        match &pose.plane {
+            Some(plane) => self.loads_in_plane(pose, plane, v_b, omega_b, rho),
+            None => self.loads_general(pose, v_b, omega_b, rho),
+        }
+    }
+
+    /// The loads for a hinge normal to body x (every shipped surface), resolved on the chord
+    /// ĉ and the normal n̂ = ĥ × ĉ, which with ĥ make an orthonormal basis: the section flow is
+    /// v_p = v_c ĉ + v_n n̂ with v_c = v·ĉ, v_n = v·n̂, and ĥ × n̂ = -ĉ, so
+    ///
+    /// ```text
+    /// v_c = v_b·ĉ + ω·(r_cp,0 × ĉ),  v_n = v_b·n̂ + ω·(r_cp,0 × n̂)     (rotational flow)
+    /// V² = v_c² + v_n²,  α = atan2(|v_n|, |v_c|)
+    /// l̂ = σ (v_c n̂ - v_n ĉ) / V,  σ = -1 if v_c v_n > 0, else 1
+    /// F = f_c ĉ + f_n n̂,  f_c = -(F_d v_c + σ F_l v_n)/V,  f_n = (σ F_l v_c - F_d v_n)/V
+    /// r_cp × F = f_c (r_cp × ĉ) + f_n (r_cp × n̂)
+    /// ```
+    /// the same loads as [`ControlSurface::loads_general`] up to rounding, with the cross
+    /// products taken once per deflection (in the pose) instead of per evaluation.
+    #[inline(always)]
+    fn loads_in_plane(
+        &self,
+        pose: &SurfacePose,
+        plane: &PlaneFrame,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> SurfaceLoads {
+        let (chord, normal) = (&pose.chord, &pose.normal);
+        let mut vc = v_b.dot(chord);
+        let mut vn = v_b.dot(normal);
+        if self.rotational_flow {
+            vc += omega_b.dot(&plane.flow_c);
+            vn += omega_b.dot(&plane.flow_n);
+        }
+        let speed2 = vc * vc + vn * vn;
+        if speed2 == 0.0 {
+            return SurfaceLoads::default();
+        }
+        let speed = speed2.sqrt();
+        let alpha = atan2_first_quadrant(vn.abs(), vc.abs());
+        let c = self.coefficients.locate(alpha);
+        let q = 0.5 * rho * self.area_m2 * speed2;
+        let drag = q * self.coefficients.value(c, self.cd_col);
+        let lift = q * self.coefficients.value(c, self.cl_col);
+        let sl = if vc * vn > 0.0 { -lift } else { lift };
+        let inv = 1.0 / speed;
+        let fc = -(drag * vc + sl * vn) * inv;
+        let fn_ = (sl * vc - drag * vn) * inv;
+        let f = chord * fc + normal * fn_;
+        let m = plane.arm_c * fc + plane.arm_n * fn_;
+        SurfaceLoads {
+            speed_m_s: speed,
+            alpha_rad: alpha,
+            drag_n: drag,
+            lift_n: lift,
+            wrench: Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z),
+        }
+    }
+
+    /// The loads for any hinge and either arm rotation, in body coordinates (the definition in
+    /// the type's documentation, step by step).
+    #[inline(always)]
+    fn loads_general(
         &self,
         pose: &SurfacePose,
         v_b: &Vector3<f64>,
@@ -470,6 +560,19 @@ pub(crate) struct SurfacePose {
     normal: Vector3<f64>,
     // None when the arm turns with the flow (CpArm::FlowAngleEq9): found per evaluation.
     r_cp: Option<Vector3<f64>>,
+    // For a hinge normal to body x with r_cp known.
+    plane: Option<PlaneFrame>,
+}
+
+/// The cross products of the in-plane evaluation: the nominal centre of pressure (for the
+/// rotational flow) and the centre of pressure at this deflection (for the moment), each
+/// crossed with the chord and the normal, {b}, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PlaneFrame {
+    flow_c: Vector3<f64>,
+    flow_n: Vector3<f64>,
+    arm_c: Vector3<f64>,
+    arm_n: Vector3<f64>,
 }
 
 impl SurfacePose {
@@ -481,18 +584,19 @@ impl SurfacePose {
 }
 
 impl Default for SurfacePose {
-    /// The undeflected plate of a surface with a fixed centre of pressure at the origin (a
-    /// filler for unused slots).
+    /// All zeros: a filler for slots without a surface, never evaluated (all-zero bytes, so
+    /// that an array of them is filled by a plain memset).
     fn default() -> Self {
         Self {
             delta: Turn {
                 angle: 0.0,
                 sin: 0.0,
-                cos: 1.0,
+                cos: 0.0,
             },
-            chord: Vector3::x(),
+            chord: Vector3::zeros(),
             normal: Vector3::zeros(),
-            r_cp: Some(Vector3::zeros()),
+            r_cp: None,
+            plane: None,
         }
     }
 }
@@ -611,6 +715,82 @@ mod tests {
             };
             prop_assert_eq!(s.r_cp_at(delta, &v_p), reference);
         }
+    }
+
+    proptest! {
+        #[test]
+        fn in_plane_evaluation_equals_the_general_one(
+            hinge_angle in -3.2f64..3.2,
+            arm in prop::array::uniform3(-0.1f64..0.1),
+            r_hinge in prop::array::uniform3(-0.5f64..0.5),
+            v in prop::array::uniform3(-3.0f64..3.0),
+            w in prop::array::uniform3(-1.0f64..1.0),
+            delta in prop_oneof![Just(0.0), -1.0f64..1.0],
+            rotational_flow in any::<bool>(),
+            zero_arm in any::<bool>(),
+        ) {
+            // Any hinge normal to body x: the resolved evaluation (taken by `loads`) and the
+            // step-by-step one give the same loads to rounding.
+            let h = Vector3::new(0.0, hinge_angle.cos(), hinge_angle.sin());
+            let arm = if zero_arm { Vector3::zeros() } else { Vector3::from(arm) };
+            let s = ControlSurface::new(
+                "s",
+                SurfaceKind::Flap,
+                0.02,
+                Vector3::zeros(),
+                Unit::new_normalize(h),
+                table(),
+                (0, 1),
+                (-1.0, 1.0),
+                rotational_flow,
+            )
+            .with_arm(Vector3::from(r_hinge), arm, CpArm::Deflection);
+            let (v, w) = (Vector3::from(v), Vector3::from(w));
+            let pose = s.pose(delta, ControlSurface::sin_cos(delta));
+            prop_assert!(pose.plane.is_some());
+            let fast = s.loads(delta, &v, &w, 1000.0);
+            let general = s.loads_general(&pose, &v, &w, 1000.0);
+            let scale = general.wrench.abs().max().max(1e-9);
+            prop_assert!((fast.wrench - general.wrench).abs().max() <= 1e-13 * scale,
+                "{:?} vs {:?}", fast.wrench, general.wrench);
+            prop_assert!((fast.alpha_rad - general.alpha_rad).abs() <= 1e-13);
+            prop_assert!((fast.speed_m_s - general.speed_m_s).abs() <= 1e-13 * general.speed_m_s);
+            prop_assert!((fast.drag_n - general.drag_n).abs() <= 1e-12 * general.drag_n.abs().max(1e-9));
+            prop_assert!((fast.lift_n - general.lift_n).abs() <= 1e-12 * general.lift_n.abs().max(1e-9));
+        }
+    }
+
+    #[test]
+    fn oblique_hinge_and_flow_angle_arm_take_the_general_evaluation() {
+        let oblique = ControlSurface::new(
+            "s",
+            SurfaceKind::Rudder,
+            0.01,
+            Vector3::new(-0.3, 0.0, 0.0),
+            Unit::new_normalize(Vector3::new(0.2, 0.0, -1.0)),
+            table(),
+            (0, 1),
+            (-1.0, 1.0),
+            true,
+        );
+        assert!(
+            oblique
+                .pose(0.1, ControlSurface::sin_cos(0.1))
+                .plane
+                .is_none()
+        );
+        let eq9 = rudder(Vector3::new(-0.3, 0.0, 0.0), true).with_arm(
+            Vector3::new(-0.3, 0.0, 0.0),
+            Vector3::new(-0.02, 0.0, 0.0),
+            CpArm::FlowAngleEq9,
+        );
+        assert!(eq9.pose(0.1, ControlSurface::sin_cos(0.1)).plane.is_none());
+        assert!(
+            rudder(Vector3::new(-0.3, 0.0, 0.0), true)
+                .pose(0.1, ControlSurface::sin_cos(0.1))
+                .plane
+                .is_some()
+        );
     }
 
     /// A flat-plate-like table: C_L = 1.7 sin α cos α·(…), C_D = 0.02 + 1.7 sin² α.

@@ -815,7 +815,7 @@ struct Prepared {
 
 impl Prepared {
     /// Nothing prepared yet.
-    #[inline]
+    #[inline(always)]
     fn empty() -> Self {
         Self {
             medium: Medium::Water,
