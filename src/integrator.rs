@@ -148,8 +148,9 @@ impl ButcherTableau {
     /// which changes nothing but the sign of a negative zero. `f` sees the stage state with its
     /// tail equal to `x`'s.
     ///
-    /// Each update is `y += (h a) k`, the sum nalgebra's `axpy(h a, k, 1)`
-    /// evaluates, over contiguous slices (which the compiler vectorises).
+    /// Each stage state and the result are summed element by element in one pass,
+    /// `x + (h a_i0) k_0 + (h a_i1) k_1 + …` left to right: the sums successive nalgebra
+    /// `axpy(h a, k, 1)` calls make, over contiguous slices (which the compiler vectorises).
     #[inline]
     pub(crate) fn step_prefix<const N: usize, F>(
         &self,
@@ -169,24 +170,25 @@ impl ButcherTableau {
         for i in 0..self.stages {
             let (done, rest) = k.split_at_mut(i);
             if i > 0 {
-                xi.as_mut_slice()[..n].copy_from_slice(x0);
-            }
-            for (j, kj) in done.iter().enumerate() {
-                let a = self.a[i][j];
-                if a != 0.0 {
-                    axpy(h * a, &kj.as_slice()[..n], &mut xi.as_mut_slice()[..n]);
+                let mut terms = [(0.0, &[][..]); MAX_STAGES];
+                let mut len = 0;
+                for (j, kj) in done.iter().enumerate() {
+                    let a = self.a[i][j];
+                    if a != 0.0 {
+                        terms[len] = (h * a, &kj.as_slice()[..n]);
+                        len += 1;
+                    }
                 }
+                combine(&mut xi.as_mut_slice()[..n], x0, &terms[..len]);
             }
             f(t + self.c[i] * h, &xi, &mut rest[0]);
         }
         let mut out = *x;
+        let mut terms = [(0.0, &[][..]); MAX_STAGES];
         for (i, ki) in k.iter().enumerate().take(self.stages) {
-            axpy(
-                h * self.b[i],
-                &ki.as_slice()[..n],
-                &mut out.as_mut_slice()[..n],
-            );
+            terms[i] = (h * self.b[i], &ki.as_slice()[..n]);
         }
+        combine(&mut out.as_mut_slice()[..n], x0, &terms[..self.stages]);
         out
     }
 
@@ -199,11 +201,38 @@ impl ButcherTableau {
     }
 }
 
-/// y ← a k + y, element by element.
+/// y = x + c₀ k₀ + c₁ k₁ + …, summed left to right for each element (the order of successive
+/// `axpy` calls), one pass over the elements for up to [`MAX_STAGES`] terms.
 #[inline(always)]
-fn axpy(a: f64, k: &[f64], y: &mut [f64]) {
-    for (y, &d) in y.iter_mut().zip(k) {
-        *y += a * d;
+fn combine(y: &mut [f64], x: &[f64], terms: &[(f64, &[f64])]) {
+    let n = y.len();
+    let (x, y) = (&x[..n], &mut y[..n]);
+    match *terms {
+        [] => y.copy_from_slice(x),
+        [(c0, k0)] => {
+            let k0 = &k0[..n];
+            for m in 0..n {
+                y[m] = x[m] + c0 * k0[m];
+            }
+        }
+        [(c0, k0), (c1, k1)] => {
+            let (k0, k1) = (&k0[..n], &k1[..n]);
+            for m in 0..n {
+                y[m] = x[m] + c0 * k0[m] + c1 * k1[m];
+            }
+        }
+        [(c0, k0), (c1, k1), (c2, k2)] => {
+            let (k0, k1, k2) = (&k0[..n], &k1[..n], &k2[..n]);
+            for m in 0..n {
+                y[m] = x[m] + c0 * k0[m] + c1 * k1[m] + c2 * k2[m];
+            }
+        }
+        [(c0, k0), (c1, k1), (c2, k2), (c3, k3), ..] => {
+            let (k0, k1, k2, k3) = (&k0[..n], &k1[..n], &k2[..n], &k3[..n]);
+            for m in 0..n {
+                y[m] = x[m] + c0 * k0[m] + c1 * k1[m] + c2 * k2[m] + c3 * k3[m];
+            }
+        }
     }
 }
 
