@@ -14,6 +14,8 @@ pub struct AddedMass {
     coriolis: bool,
     // The 3×3 blocks A₁₁, A₁₂, A₂₁, A₂₂ of M_A, copied out once for `coriolis_wrench`.
     blocks: [Matrix3<f64>; 4],
+    // The diagonal of M_A when that is all there is (the shipped vehicles).
+    diagonal: Option<Vector6<f64>>,
 }
 
 impl AddedMass {
@@ -21,10 +23,12 @@ impl AddedMass {
     /// `coriolis = false` omits C_A(ν)ν from the equations of motion.
     pub fn new(m_a: Matrix6<f64>, coriolis: bool) -> Self {
         let block = |r, c| m_a.fixed_view::<3, 3>(r, c).into_owned();
+        let d = m_a.diagonal();
         Self {
             m_a,
             coriolis,
             blocks: [block(0, 0), block(0, 3), block(3, 0), block(3, 3)],
+            diagonal: (m_a == Matrix6::from_diagonal(&d)).then_some(d),
         }
     }
 
@@ -43,8 +47,16 @@ impl AddedMass {
         self.coriolis
     }
 
+    /// (A₁₁v + A₁₂ω, A₂₁v + A₂₂ω) = the two halves of M_A ν. For a diagonal M_A, the
+    /// products of the diagonal alone: the full products add only zeros to them.
     #[inline]
     fn blocks(&self, nu: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        if let Some(d) = &self.diagonal {
+            return (
+                Vector3::new(d[0] * nu[0], d[1] * nu[1], d[2] * nu[2]),
+                Vector3::new(d[3] * nu[3], d[4] * nu[4], d[5] * nu[5]),
+            );
+        }
         let [a11, a12, a21, a22] = &self.blocks;
         let v = Vector3::new(nu[0], nu[1], nu[2]);
         let w = Vector3::new(nu[3], nu[4], nu[5]);
@@ -105,6 +117,26 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn diagonal_m_a_gives_the_block_products(
+            d in prop::array::uniform6(0.0f64..20.0),
+            nu in prop::array::uniform6(-3.0f64..3.0),
+        ) {
+            // The diagonal shortcut against eq. (6.43) written with the full 6×6 product.
+            let m_a = Matrix6::from_diagonal(&Vector6::from(d));
+            let am = AddedMass::new(m_a, true);
+            prop_assert!(am.diagonal.is_some());
+            let nu = Vector6::from(nu);
+            let p = m_a * nu;
+            let (a, b) = (p.fixed_rows::<3>(0).into_owned(), p.fixed_rows::<3>(3).into_owned());
+            let (v, w) = (nu.fixed_rows::<3>(0).into_owned(), nu.fixed_rows::<3>(3).into_owned());
+            let f = -a.cross(&w);
+            let t = -a.cross(&v) - b.cross(&w);
+            let expected = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
+            prop_assert_eq!(am.coriolis_wrench(&nu), expected);
+            prop_assert!(AddedMass::new(full_m_a(), true).diagonal.is_none());
+        }
+
         #[test]
         fn c_a_is_skew_symmetric_and_does_no_work(nu in prop::array::uniform6(-3.0f64..3.0)) {
             let nu = Vector6::from(nu);
