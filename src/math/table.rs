@@ -120,9 +120,57 @@ impl Table {
     /// Reads a CSV table whose header names the columns with units. `x` lists the accepted x
     /// columns (the first present is used, converted to SI); `y` the required value columns
     /// (returned in that order; other columns are ignored). Lines starting with `#` are
-    /// comments. Errors name the file, the line and the column.
+    /// comments. Errors name the file, the line and the column. The parsing and checks are
+    /// those of [`Table::from_csv_reader`].
     pub fn from_csv(
         path: &Path,
+        x: &[XColumn<'_>],
+        y: &[&str],
+        extrapolation: Extrapolation,
+    ) -> Result<Self, ConfigError> {
+        let file = std::fs::File::open(path).map_err(|source| ConfigError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_csv_reader(path, file, x, y, extrapolation)
+    }
+
+    /// [`Table::from_csv`] on text from any reader (a buffer in memory, for tests and fuzzing):
+    /// the same columns, checks and messages, with `path` naming the table in them.
+    ///
+    /// ```
+    /// use acutus::math::{Extrapolation, Table, XColumn};
+    /// use std::path::Path;
+    ///
+    /// let volts = [XColumn { name: "voltage_v", to_si: 1.0 }];
+    /// let csv = "voltage_v,thrust_n\n0,0\n12,30\n";
+    /// let t = Table::from_csv_reader(
+    ///     Path::new("thrust.csv"),
+    ///     csv.as_bytes(),
+    ///     &volts,
+    ///     &["thrust_n"],
+    ///     Extrapolation::Clamp,
+    /// )?;
+    /// assert_eq!(t.eval(0, 6.0), 15.0);
+    ///
+    /// let bad = "voltage_v,thrust_n\n0,0\n12,lots\n";
+    /// let e = Table::from_csv_reader(
+    ///     Path::new("thrust.csv"),
+    ///     bad.as_bytes(),
+    ///     &volts,
+    ///     &["thrust_n"],
+    ///     Extrapolation::Clamp,
+    /// )
+    /// .unwrap_err();
+    /// assert_eq!(
+    ///     e.to_string(),
+    ///     "thrust.csv:3: column thrust_n: expected a finite number, got \"lots\""
+    /// );
+    /// # Ok::<(), acutus::config::ConfigError>(())
+    /// ```
+    pub fn from_csv_reader(
+        path: &Path,
+        reader: impl std::io::Read,
         x: &[XColumn<'_>],
         y: &[&str],
         extrapolation: Extrapolation,
@@ -132,15 +180,11 @@ impl Table {
             line: line.map(|l| l as usize),
             message,
         };
-        let file = std::fs::File::open(path).map_err(|source| ConfigError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
         let mut rdr = csv::ReaderBuilder::new()
             .comment(Some(b'#'))
             .trim(csv::Trim::All)
             .has_headers(true)
-            .from_reader(file);
+            .from_reader(reader);
         let header = rdr
             .headers()
             .map_err(|e| {
@@ -419,6 +463,38 @@ mod tests {
             let f = (q - x0) * inv_dx;
             let floor = (f.floor().max(0.0) as usize).min(t.x.len() - 2);
             assert_eq!(t.locate(q).i, floor, "x = {q}");
+        }
+    }
+
+    #[test]
+    fn reader_gives_the_file_path_results() {
+        // The same text through a file and through a reader: the same table, or the same
+        // message naming the same path and line.
+        let texts = [
+            "# comment\nalpha_deg,cl,cd\n0,0,1\n10,1,2\n20,1.5,4\n",
+            "alpha_deg,cl,cd\n0,0,1\n10,x,2\n",
+            "alpha_deg,cl,cd\n0,0,1\n10,1,2\n5,1,1\n",
+            "a,b\n0,1\n1,2\n",
+            "alpha_deg,cl,cd\n0,0,1\n10,1\n",
+            "alpha_deg,cl\n0,1\n",
+            "",
+        ];
+        for text in texts {
+            let f = write(text);
+            let from_file =
+                Table::from_csv(f.path(), &[DEG, RAD], &["cl", "cd"], Extrapolation::Clamp);
+            let from_reader = Table::from_csv_reader(
+                f.path(),
+                text.as_bytes(),
+                &[DEG, RAD],
+                &["cl", "cd"],
+                Extrapolation::Clamp,
+            );
+            match (from_file, from_reader) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{text:?}"),
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{text:?}"),
+                (a, b) => panic!("{text:?}: file gave {a:?}, reader gave {b:?}"),
+            }
         }
     }
 

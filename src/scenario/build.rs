@@ -19,7 +19,11 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 pub(super) fn load(path: &Path, overrides: &Overrides) -> Result<Scenario, ConfigError> {
-    let src = Source::load(path)?;
+    from_source(&Source::load(path)?, overrides)
+}
+
+/// Parses a scenario's text, applies the overrides and validates it with its vehicle.
+pub(super) fn from_source(src: &Source, overrides: &Overrides) -> Result<Scenario, ConfigError> {
     let mut cfg: ScenarioConfig = src.parse()?;
     if let Some(dt) = overrides.dt_s {
         if !(dt.is_finite() && dt > 0.0) {
@@ -33,7 +37,7 @@ pub(super) fn load(path: &Path, overrides: &Overrides) -> Result<Scenario, Confi
         }
         cfg.dt_s = dt;
     }
-    from_config(&cfg, &src, overrides)
+    from_config(&cfg, src, overrides)
 }
 
 /// Validates a parsed scenario file (`src` gives the path and line numbers).

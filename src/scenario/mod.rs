@@ -22,7 +22,7 @@ pub use signal::{Breakpoints, Signal};
 pub use transition::{ArmMotion, Arms, Phase, PhaseKind, Transition, Until};
 
 use crate::Error;
-use crate::config::{ConfigError, Overrides, ScenarioKind};
+use crate::config::{ConfigError, Overrides, ScenarioKind, Source};
 use crate::output::{CsvRecorder, OutputError, write_json};
 use crate::vehicle::{State, StateVector, Vehicle};
 use rayon::prelude::*;
@@ -90,6 +90,40 @@ impl Scenario {
     /// Reads a scenario file and its vehicle, applies the overrides and validates everything.
     pub fn load(path: &Path, overrides: &Overrides) -> Result<Self, ConfigError> {
         build::load(path, overrides)
+    }
+
+    /// [`Scenario::load`] on a scenario already in memory (tests, fuzzing): the same parsing,
+    /// checks and messages. The source's path names the file in messages, and the scenario's
+    /// `vehicle` is resolved relative to it; the vehicle and its tables are read from disk.
+    ///
+    /// ```
+    /// use acutus::config::{Overrides, Source};
+    /// use acutus::scenario::Scenario;
+    /// use std::path::Path;
+    ///
+    /// // Placed beside the shipped scenarios, so that `vehicle` resolves against the data.
+    /// let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenarios/in-memory.toml");
+    /// let text = r#"
+    /// kind = "schedule"
+    /// vehicle = "../vehicles/cylinder/vehicle.toml"
+    /// dt_s = 0.01
+    /// duration_s = 1.0
+    /// "#;
+    /// let scenario = Scenario::from_source(
+    ///     &Source::from_text(&path, text.to_string()),
+    ///     &Overrides::default(),
+    /// )?;
+    /// assert_eq!(scenario.name, "in-memory");
+    /// assert_eq!(scenario.total_steps(), 100);
+    ///
+    /// let bad = text.replace("dt_s = 0.01", "dt_s = -1");
+    /// let e = Scenario::from_source(&Source::from_text(&path, bad), &Overrides::default())
+    ///     .unwrap_err();
+    /// assert!(e.to_string().ends_with("in-memory.toml:4: dt_s must be > 0, got -1"), "{e}");
+    /// # Ok::<(), acutus::config::ConfigError>(())
+    /// ```
+    pub fn from_source(src: &Source, overrides: &Overrides) -> Result<Self, ConfigError> {
+        build::from_source(src, overrides)
     }
 
     /// Runs every case without writing files, in parallel, results in input order.

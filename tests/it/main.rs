@@ -9,6 +9,7 @@ mod blend;
 mod cli;
 mod determinism;
 mod examples;
+mod in_memory;
 mod integrators;
 mod invariants;
 mod no_panic;
