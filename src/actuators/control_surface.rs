@@ -419,6 +419,7 @@ impl ControlSurface {
     /// V² = v_c² + v_n²,  α = atan2(|v_n|, |v_c|)
     /// l̂ = σ (v_c n̂ - v_n ĉ) / V,  σ = -1 if v_c v_n > 0, else 1
     /// F = f_c ĉ + f_n n̂,  f_c = -(F_d v_c + σ F_l v_n)/V,  f_n = (σ F_l v_c - F_d v_n)/V
+    ///   = -½ρAV (C_D v_c + σ C_L v_n),                       = ½ρAV (σ C_L v_c - C_D v_n)
     /// r_cp × F = f_c (r_cp × ĉ) + f_n (r_cp × n̂)
     /// ```
     /// the same loads as [`ControlSurface::loads_general`] up to rounding, with the cross
@@ -446,13 +447,18 @@ impl ControlSurface {
         let speed = speed2.sqrt();
         let alpha = atan2_first_quadrant(vn.abs(), vc.abs());
         let c = self.coefficients.locate(alpha);
-        let q = 0.5 * rho * self.area_m2 * speed2;
-        let drag = q * self.coefficients.value(c, self.cd_col);
-        let lift = q * self.coefficients.value(c, self.cl_col);
-        let sl = if vc * vn > 0.0 { -lift } else { lift };
-        let inv = 1.0 / speed;
-        let fc = -(drag * vc + sl * vn) * inv;
-        let fn_ = (sl * vc - drag * vn) * inv;
+        let (cd, cl) = (
+            self.coefficients.value(c, self.cd_col),
+            self.coefficients.value(c, self.cl_col),
+        );
+        let half_rho_a = 0.5 * rho * self.area_m2;
+        let q = half_rho_a * speed2;
+        // F_d v_c / V = ½ρA V C_D v_c: the speed multiplies instead of dividing.
+        let scl = if vc * vn > 0.0 { -cl } else { cl };
+        let k = half_rho_a * speed;
+        let fc = -k * (cd * vc + scl * vn);
+        let fn_ = k * (scl * vc - cd * vn);
+        let (drag, lift) = (q * cd, q * cl);
         let f = chord * fc + normal * fn_;
         let m = plane.arm_c * fc + plane.arm_n * fn_;
         SurfaceLoads {

@@ -43,6 +43,8 @@ pub struct Rotor {
     min_speed_rad_s: f64,
     max_speed_rad_s: f64,
     time_constant_s: f64,
+    // 1 / T_m (0 without a lag), for the lag's derivative.
+    inv_time_constant: f64,
     inertia_kg_m2: f64,
 }
 
@@ -68,6 +70,11 @@ impl Rotor {
             min_speed_rad_s,
             max_speed_rad_s,
             time_constant_s,
+            inv_time_constant: if time_constant_s > 0.0 {
+                1.0 / time_constant_s
+            } else {
+                0.0
+            },
             inertia_kg_m2,
         }
     }
@@ -100,6 +107,12 @@ impl Rotor {
     /// Motor time constant T_m, s (0: none).
     pub fn time_constant_s(&self) -> f64 {
         self.time_constant_s
+    }
+
+    /// 1 / T_m, 1/s (0 without a lag): the lag's derivative is (command - state) / T_m.
+    #[inline]
+    pub(crate) fn inv_time_constant(&self) -> f64 {
+        self.inv_time_constant
     }
 
     /// Rotor inertia J_r about its axis, kg·m².

@@ -24,6 +24,8 @@ pub struct Thruster {
     torque_col: usize,
     max_command_v: f64,
     time_constant_s: f64,
+    // 1 / T_m (0 without a lag), for the lag's derivative.
+    inv_time_constant: f64,
 }
 
 impl Thruster {
@@ -48,6 +50,11 @@ impl Thruster {
             torque_col,
             max_command_v,
             time_constant_s,
+            inv_time_constant: if time_constant_s > 0.0 {
+                1.0 / time_constant_s
+            } else {
+                0.0
+            },
         }
     }
 
@@ -74,6 +81,12 @@ impl Thruster {
     /// Motor time constant T_m, s (0: no lag).
     pub fn time_constant_s(&self) -> f64 {
         self.time_constant_s
+    }
+
+    /// 1 / T_m, 1/s (0 without a lag): the lag's derivative is (command - state) / T_m.
+    #[inline]
+    pub(crate) fn inv_time_constant(&self) -> f64 {
+        self.inv_time_constant
     }
 
     /// The thrust/torque table.

@@ -43,7 +43,7 @@ const R: [f64; 11] = [
 /// φ = π/4 + atan(u),  u = (n - d)/(n + d),   otherwise          (|u| ≤ tan(π/8))
 /// result = φ for y ≤ x, π/2 - φ for y > x
 /// ```
-/// with atan(u) = u + u s R(s), s = u², a polynomial of degree 10 in s.
+/// with atan(u) = u + u s R(s), s = u², a polynomial of degree 10 in s (Estrin's scheme).
 #[inline]
 pub fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
     let (n, d, swapped) = if y <= x { (y, x, false) } else { (x, y, true) };
@@ -53,11 +53,7 @@ pub fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
     let far = n > TAN_PI_8 * d;
     let u = if far { (n - d) / (n + d) } else { n / d };
     let s = u * u;
-    let mut r = R[0];
-    for c in &R[1..] {
-        r = r * s + c;
-    }
-    let tail = u * (s * r);
+    let tail = u * (s * r_of(s));
     // result = c + sign (u + tail), with c = c_hi + c_lo the constant of the case.
     let (c_hi, c_lo, sign) = match (swapped, far) {
         (false, false) => (0.0, 0.0, 1.0),
@@ -66,6 +62,22 @@ pub fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
         (true, true) => (PI_4_HI, PI_4_LO, -1.0),
     };
     c_hi + sign * (u + (tail + sign * c_lo))
+}
+
+/// R(s) by Estrin's scheme: pairs, then pairs of pairs with s², s⁴, s⁸. The same polynomial
+/// as Horner's rule with a third of its chain of dependent operations (the angle of attack sits
+/// on the critical path of every derivative).
+#[inline(always)]
+fn r_of(s: f64) -> f64 {
+    // c[i] is the coefficient of s^i.
+    let c = |i: usize| R[10 - i];
+    let s2 = s * s;
+    let s4 = s2 * s2;
+    let s8 = s4 * s4;
+    let q0 = (c(0) + c(1) * s) + (c(2) + c(3) * s) * s2;
+    let q1 = (c(4) + c(5) * s) + (c(6) + c(7) * s) * s2;
+    let q2 = (c(8) + c(9) * s) + c(10) * s2;
+    (q0 + q1 * s4) + q2 * s8
 }
 
 #[cfg(test)]

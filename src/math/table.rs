@@ -44,6 +44,9 @@ pub struct Table {
     x: Vec<f64>,
     y: Vec<f64>,
     uniform: Option<(f64, f64)>,
+    // 1 / (x[i+1] - x[i]) for each segment: a lookup multiplies instead of dividing (the
+    // division sat on the critical path of every control-surface evaluation).
+    inv_width: Vec<f64>,
     extrapolation: Extrapolation,
 }
 
@@ -106,6 +109,7 @@ impl Table {
             .windows(2)
             .all(|w| ((w[1] - w[0]) - dx).abs() <= 1e-9 * dx)
             .then_some((x[0], 1.0 / dx));
+        let inv_width = x.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
         Ok(Self {
             source: source.to_path_buf(),
             x_name: x_name.to_string(),
@@ -113,6 +117,7 @@ impl Table {
             x,
             y,
             uniform,
+            inv_width,
             extrapolation,
         })
     }
@@ -308,7 +313,8 @@ impl Table {
     }
 
     /// Finds the segment for `x` (SI): O(1) on a uniform grid, binary search otherwise.
-    #[inline]
+    /// Always inlined: it sits on the critical path of every surface and thruster evaluation.
+    #[inline(always)]
     pub fn locate(&self, x: f64) -> Cursor {
         let n = self.x.len();
         let i = match self.uniform {
@@ -326,8 +332,13 @@ impl Table {
                 .saturating_sub(1)
                 .min(n - 2),
         };
-        let (x0, x1) = (self.x[i], self.x[i + 1]);
-        let mut s = (x - x0) / (x1 - x0);
+        // s = (x - x_i) / (x_{i+1} - x_i), with the reciprocal stored; exactly 1 at x_{i+1}
+        // (the last breakpoint), where the product may round just below.
+        let mut s = if x == self.x[i + 1] {
+            1.0
+        } else {
+            (x - self.x[i]) * self.inv_width[i]
+        };
         if self.extrapolation == Extrapolation::Clamp {
             s = s.clamp(0.0, 1.0);
         }
@@ -424,6 +435,31 @@ mod tests {
             for k in 0..400 {
                 let q = -0.5 + k as f64 * 0.0137;
                 assert_relative_eq!(t.eval(0, q), brute(&grid, &ys, q), epsilon = 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn breakpoints_give_their_values_exactly() {
+        // The stored reciprocal widths must not move the table's own points, first to last,
+        // on a uniform grid in degrees (stored in radians) and on an irregular one.
+        let deg: Vec<f64> = (0..=90).map(|d| (d as f64).to_radians()).collect();
+        let irregular: Vec<f64> = (0..40).map(|i| (i as f64).powf(1.3) * 0.37).collect();
+        for (grid, ext) in [
+            (deg, Extrapolation::Clamp),
+            (irregular, Extrapolation::Linear),
+        ] {
+            let ys: Vec<f64> = grid.iter().map(|x| (3.0 * x).sin() + 0.1 * x).collect();
+            let t = Table::from_columns(
+                Path::new("t"),
+                "x",
+                grid.clone(),
+                vec![("y".into(), ys.clone())],
+                ext,
+            )
+            .unwrap();
+            for (x, y) in grid.iter().zip(&ys) {
+                assert_eq!(t.eval(0, *x), *y, "at x = {x}");
             }
         }
     }

@@ -554,7 +554,7 @@ impl Vehicle {
     /// ν̇   = M⁻¹ (τ - C(ν)ν - D(ν)ν - g(η))                   paper eq. (1), (11a)
     /// water: τ = Σ τ_surface + Σ τ_thruster + τ_ext               paper eq. (10)
     /// air:   τ = Σ τ_rotor - ω × Σ h_rotor + τ_ext, with the aerial M, C, D, g
-    /// V̇_k = (V_cmd,k - V_k) / T_m,k,  ω̇_k = (ω_cmd,k - ω_k) / T_m,k   actuator lags
+    /// V̇_k = (V_cmd,k - V_k) / T_m,k,  ω̇_k = (ω_cmd,k - ω_k) / T_m,k   actuator lags (× 1/T_m)
     /// ẋ_control = the controller's own derivatives (inputs.control_dot)
     /// τ_ext = τ_ext,b + [R_nbᵀ f_ext,n ; R_nbᵀ m_ext,n]
     /// ```
@@ -596,13 +596,13 @@ impl Vehicle {
         for (k, t) in self.thrusters.iter().enumerate() {
             if t.time_constant_s() > 0.0 {
                 let i = Self::thruster_state_index(k);
-                dx[i] = (p.thrusters_v[k] - x[i]) / t.time_constant_s();
+                dx[i] = (p.thrusters_v[k] - x[i]) * t.inv_time_constant();
             }
         }
         for (k, r) in self.aerial.rotors.iter().enumerate() {
             if r.time_constant_s() > 0.0 {
                 let i = IDX_ROTOR + k;
-                dx[i] = (p.rotors_rad_s[k] - x[i]) / r.time_constant_s();
+                dx[i] = (p.rotors_rad_s[k] - x[i]) * r.inv_time_constant();
             }
         }
         dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
