@@ -491,7 +491,9 @@ impl Vehicle {
             Medium::Air if inputs.rotors_on => loads.rotors = self.rotor_wrench(x, inputs, &w),
             Medium::Air => {}
             Medium::Blend => {
-                let b = self.blend_terms(x, &Prepared::new(self, inputs));
+                let mut p = Prepared::empty();
+                p.update(self, inputs);
+                let b = self.blend_terms(x, &p);
                 loads.coriolis = -b.coriolis;
                 loads.damping = -b.damping;
                 loads.restoring = -b.restoring;
@@ -561,7 +563,9 @@ impl Vehicle {
     #[inline]
     pub fn derivative(&self, x: &StateVector, inputs: &Inputs) -> StateVector {
         let mut dx = StateVector::zeros();
-        self.derivative_into(x, &Prepared::new(self, inputs), &mut dx);
+        let mut p = Prepared::empty();
+        p.update(self, inputs);
+        self.derivative_into(x, &p, &mut dx);
         dx
     }
 
@@ -581,8 +585,10 @@ impl Vehicle {
         match p.medium {
             Medium::Water => {
                 let rho = self.environment.water_density_kg_m3;
-                for (k, s) in self.surfaces.iter().enumerate() {
-                    tau += s.wrench_posed(&p.surfaces[k], &v_b, &omega_b, rho);
+                if let Some(poses) = &p.surfaces {
+                    for (k, s) in self.surfaces.iter().enumerate() {
+                        tau += s.wrench_posed(&poses[k], &v_b, &omega_b, rho);
+                    }
                 }
                 for (k, t) in self.thrusters.iter().enumerate() {
                     tau += p.thruster_wrench(t, k, x);
@@ -765,9 +771,11 @@ impl Vehicle {
             rotors: Vector6::zeros(),
         };
         let rho = self.environment.water_density_kg_m3;
-        for (k, sf) in self.surfaces.iter().enumerate() {
-            if depth(&sf.r_cp_m()) > 0.0 {
-                terms.surfaces[k] = sf.wrench_posed(&p.surfaces[k], &v, &w, rho);
+        if let Some(poses) = &p.surfaces {
+            for (k, sf) in self.surfaces.iter().enumerate() {
+                if depth(&sf.r_cp_m()) > 0.0 {
+                    terms.surfaces[k] = sf.wrench_posed(&poses[k], &v, &w, rho);
+                }
             }
         }
         for (k, t) in self.thrusters.iter().enumerate() {
@@ -806,7 +814,9 @@ struct Prepared {
     wrench_n: Vector6<f64>,
     // Filled when the surfaces and thrusters can act (medium water or blend).
     wet: bool,
-    surfaces: [SurfacePose; MAX_SURFACES],
+    // Some for a vehicle with surfaces once prepared wet: none to fill (1.7 kB) in air or for
+    // a vehicle without surfaces.
+    surfaces: Option<[SurfacePose; MAX_SURFACES]>,
     thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
     thrusters_v: [f64; MAX_THRUSTERS],
     rotors_rad_s: [f64; MAX_ROTORS],
@@ -824,20 +834,12 @@ impl Prepared {
             wrench_b: Vector6::zeros(),
             wrench_n: Vector6::zeros(),
             wet: false,
-            surfaces: [SurfacePose::default(); MAX_SURFACES],
+            surfaces: None,
             thruster_wrench: [Vector6::zeros(); MAX_THRUSTERS],
             thrusters_v: [0.0; MAX_THRUSTERS],
             rotors_rad_s: [0.0; MAX_ROTORS],
             control_dot: [0.0; CONTROL_DIM],
         }
-    }
-
-    /// `inputs` prepared for vehicle `v`.
-    #[inline]
-    fn new(v: &Vehicle, inputs: &Inputs) -> Self {
-        let mut p = Self::empty();
-        p.update(v, inputs);
-        p
     }
 
     /// Prepares `u` in place, keeping the surface poses already held for a deflection that
@@ -859,11 +861,17 @@ impl Prepared {
             self.rotors_rad_s[k] = r.clamp(u.rotors_rad_s[k]);
         }
         if self.wet {
-            for (k, s) in v.surfaces.iter().enumerate() {
-                let delta = s.clamp(u.surfaces_rad[k]);
-                let pose = &mut self.surfaces[k];
-                if !(had_poses && pose.delta_rad().to_bits() == delta.to_bits()) {
-                    *pose = s.pose(delta, ControlSurface::sin_cos(delta));
+            if !v.surfaces.is_empty() {
+                let had_poses = had_poses && self.surfaces.is_some();
+                let poses = self
+                    .surfaces
+                    .get_or_insert_with(|| [SurfacePose::default(); MAX_SURFACES]);
+                for (k, s) in v.surfaces.iter().enumerate() {
+                    let delta = s.clamp(u.surfaces_rad[k]);
+                    let pose = &mut poses[k];
+                    if !(had_poses && pose.delta_rad().to_bits() == delta.to_bits()) {
+                        *pose = s.pose(delta, ControlSurface::sin_cos(delta));
+                    }
                 }
             }
             for (k, t) in v.thrusters.iter().enumerate() {
