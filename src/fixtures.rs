@@ -113,3 +113,116 @@ pub fn cylinder_in_motion() -> StateVector {
     s.omega_b_rad_s = Vector3::new(0.3, -0.2, 0.4);
     s.to_vector()
 }
+
+/// The crate's root directory, where `data/` is (fixed when the crate is built).
+pub fn crate_dir() -> &'static std::path::Path {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The shipped turning-circle sweep, `data/scenarios/turning-circle.toml`: the corrected Acutus
+/// at 12 V, rudder 5° to 35° in 5° steps (seven cases), 300 s each at dt = 0.01 s with RK4 (30 000
+/// steps per case), one CSV row every 10 steps.
+pub fn turning_circle_sweep() -> crate::scenario::Scenario {
+    let path = crate_dir().join("data/scenarios/turning-circle.toml");
+    crate::scenario::Scenario::load(&path, &crate::config::Overrides::default())
+        .expect("the shipped turning-circle scenario is valid")
+}
+
+/// The text of a `schedule` scenario named `name`: the buoyant cylinder
+/// (`data/vehicles/cylinder`, named by its absolute path, so the text may be written anywhere)
+/// under a constant body wrench (2 N surge, 0.5 N sway, 0.1 N·m yaw), from rest at 5 m depth,
+/// `steps` RK4 steps of 0.01 s, one CSV row every `decimation` steps (≥ 1). The vehicle settles
+/// into a steady helix within a minute, so every step does the same work: the cheapest whole run
+/// through the program, for tests and benches of long runs.
+pub fn cylinder_long_run_toml(name: &str, steps: u64, decimation: u64) -> String {
+    let vehicle = crate_dir().join("data/vehicles/cylinder/vehicle.toml");
+    format!(
+        "name = \"{name}\"\n\
+         kind = \"schedule\"\n\
+         vehicle = '{}'\n\
+         dt_s = 0.01\n\
+         duration_s = {:?}\n\
+         integrator = \"rk4\"\n\n\
+         [initial]\n\
+         position_m = [0.0, 0.0, 5.0]\n\n\
+         [output]\n\
+         decimation = {decimation}\n\n\
+         [schedule]\n\
+         wrench = [{{ t_s = 0.0, force_n = [2.0, 0.5, 0.0], moment_n_m = [0.0, 0.0, 0.1] }}]\n",
+        vehicle.display(),
+        steps as f64 * 0.01,
+    )
+}
+
+/// Number of columns of a corrected-Acutus CSV row: the 14 state columns, three surfaces, the
+/// thruster's voltage and thrust, four rotors.
+pub const ACUTUS_CSV_WIDTH: usize = 23;
+
+/// `rows` rows of `width` numbers shaped like a time series of a manoeuvre (flattened, row after
+/// row): a time column on the 0.01 s grid, then columns of full-precision values of a few
+/// magnitudes (positions of tens of metres, angles and rates below one, speeds, voltages),
+/// exact round numbers (a held 12 V, a 35° rudder) and exact zeros (rotors off underwater), as
+/// the writer meets them.
+pub fn csv_rows(rows: usize, width: usize) -> Vec<f64> {
+    let mut out = Vec::with_capacity(rows * width);
+    for i in 0..rows {
+        let t = i as f64 * 0.01;
+        out.push(t);
+        for j in 1..width {
+            let phase = 0.37 * j as f64 + 0.013 * t;
+            let v = match j % 6 {
+                0 => 35.0,
+                1 => 87.3 * phase.sin() + 0.5 * t,
+                2 => 0.2 * phase.cos(),
+                3 => 1e-3 * (3.0 * phase).sin(),
+                4 if j > 18 => 0.0,
+                4 => 12.0,
+                _ => 2.0 + 0.01 * phase.cos(),
+            };
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// Doubles that are hard to print: signed zeros, the smallest and largest normal and subnormal
+/// values, powers of ten at the switch between plain and exponent notation, values that need
+/// all 17 significant digits, integers beyond 2⁵³, infinities. (NaN is left out: a NaN state
+/// stops the run before it is written.)
+pub const AWKWARD_FLOATS: [f64; 34] = [
+    0.0,
+    -0.0,
+    1.0,
+    -1.0,
+    0.1,
+    0.30000000000000004,
+    1.0 / 3.0,
+    -2.0 / 3.0,
+    12.0,
+    35.0,
+    33.54,
+    1e-300,
+    -1e-300,
+    f64::MIN_POSITIVE,
+    5e-324,
+    -5e-324,
+    // The largest subnormal.
+    f64::from_bits(0x000f_ffff_ffff_ffff),
+    1e-7,
+    1e-6,
+    1e-5,
+    123456.789,
+    1e15,
+    1e16,
+    1e21,
+    1e22,
+    -1e23,
+    9007199254740993.0,
+    f64::MAX,
+    f64::MIN,
+    f64::EPSILON,
+    std::f64::consts::PI,
+    -std::f64::consts::E,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+];

@@ -119,10 +119,66 @@ pub struct TurnSample {
     pub speed_m_s: f64,
 }
 
-/// Records a turning track every step and analyses it at the end.
-#[derive(Debug, Clone, Default)]
+/// Samples kept at most as candidates for the steady window of a [`TurnTrack`] (80 B each:
+/// 5.2 MB).
+pub const TURN_WINDOW_CAPACITY: usize = 1 << 16;
+
+/// Index 0: the heading change counted positive (turn to starboard); 1: negative (port).
+const DIRECTIONS: [f64; 2] = [1.0, -1.0];
+/// The heading changes at which advance, transfer and the tactical diameter are read, rad.
+const CHANGES: [f64; 2] = [std::f64::consts::FRAC_PI_2, std::f64::consts::PI];
+
+/// The samples just before and just after the heading change passed a given angle.
+type Pass = (TurnSample, TurnSample);
+
+/// Follows a turning track step by step and analyses it at the end, in memory bounded
+/// independently of the run's length.
+///
+/// What [`TurnTrack::to_json`] needs is kept as the samples arrive: the first and the last
+/// sample; for either turn direction, the first pair of consecutive samples between which the
+/// heading change passes 90° and 180° (the direction is only known at the end); and the
+/// candidates for the steady window (the last full turn), at most [`TURN_WINDOW_CAPACITY`] of
+/// them. A candidate is dropped as soon as the next one is already 360° of heading away from
+/// the newest sample: while the heading changes monotonically (a turning circle turns one way)
+/// such a sample can never again start the window, so the metrics are those of the whole
+/// track.
+///
+/// Only if the candidates fill [`TURN_WINDOW_CAPACITY`] while fewer than a quarter of them are
+/// dropped (more than 49 152 samples, 491.52 s at dt = 0.01 s, since the heading was last a full
+/// turn behind) is the window thinned: from then on only every 2nd sample is kept (4th, 8th, …
+/// as it fills again), counted from the first. The steady-window metrics are then means and a
+/// circle fit over every k-th sample of the last turn (24 576 points or more in a steady turn)
+/// and the window starts at most k − 1 samples late; advance, transfer, tactical diameter and
+/// heading change stay exact.
+#[derive(Debug, Clone)]
 pub struct TurnTrack {
-    samples: Vec<TurnSample>,
+    first: Option<TurnSample>,
+    last: Option<TurnSample>,
+    /// Samples pushed.
+    count: u64,
+    /// `[direction][change]`: the first samples before and after the heading change passed it
+    /// (boxed: 600 bytes that every driver holding a track would carry inline).
+    passes: Box<[[Option<Pass>; 2]; 2]>,
+    /// Candidates for the steady window with their index, oldest first; those before `front`
+    /// are dropped and wait to be compacted away.
+    window: Vec<(u64, TurnSample)>,
+    front: usize,
+    /// Only samples whose index is a multiple of `stride` are candidates.
+    stride: u64,
+}
+
+impl Default for TurnTrack {
+    fn default() -> Self {
+        Self {
+            first: None,
+            last: None,
+            count: 0,
+            passes: Box::new([[None; 2]; 2]),
+            window: Vec::new(),
+            front: 0,
+            stride: 1,
+        }
+    }
 }
 
 impl TurnTrack {
@@ -131,12 +187,12 @@ impl TurnTrack {
         let s = State::from_vector(x);
         let e = s.euler();
         let v_n = s.attitude.r_nb() * s.v_b_m_s;
-        let psi = match self.samples.last() {
+        let psi = match &self.last {
             Some(prev) => prev.psi_unwrapped_rad + ssa(e.yaw - prev.psi_unwrapped_rad),
             None => e.yaw,
         };
         let w = s.omega_b_rad_s;
-        self.samples.push(TurnSample {
+        let sample = TurnSample {
             t_s,
             p_n_m: s.p_n_m,
             psi_unwrapped_rad: psi,
@@ -144,12 +200,73 @@ impl TurnTrack {
             horizontal_speed_m_s: (v_n.x * v_n.x + v_n.y * v_n.y).sqrt(),
             psi_rate_rad_s: (w.y * e.roll.sin() + w.z * e.roll.cos()) / e.pitch.cos(),
             speed_m_s: s.v_b_m_s.norm(),
-        });
+        };
+        match (&self.first, &self.last) {
+            (Some(first), Some(prev)) => {
+                let psi0 = first.psi_unwrapped_rad;
+                for (passes, dir) in self.passes.iter_mut().zip(DIRECTIONS) {
+                    for (pass, angle) in passes.iter_mut().zip(CHANGES) {
+                        if pass.is_none()
+                            && dir * (sample.psi_unwrapped_rad - psi0) >= angle
+                            && dir * (prev.psi_unwrapped_rad - psi0) < angle
+                        {
+                            *pass = Some((*prev, sample));
+                        }
+                    }
+                }
+            }
+            _ => self.first = Some(sample),
+        }
+        let index = self.count;
+        self.count += 1;
+        self.last = Some(sample);
+        self.keep(index, sample);
+        // A candidate whose successor is already a full turn from the newest sample cannot
+        // start the window any more (for a heading that keeps turning the same way).
+        while self.front + 1 < self.window.len()
+            && (psi - self.window[self.front + 1].1.psi_unwrapped_rad).abs()
+                >= std::f64::consts::TAU
+        {
+            self.front += 1;
+        }
     }
 
-    /// The recorded samples.
-    pub fn samples(&self) -> &[TurnSample] {
-        &self.samples
+    /// Adds a candidate for the steady window, making room first when the buffer is full.
+    fn keep(&mut self, index: u64, sample: TurnSample) {
+        if !index.is_multiple_of(self.stride) {
+            return;
+        }
+        if self.window.len() == TURN_WINDOW_CAPACITY {
+            if self.front >= TURN_WINDOW_CAPACITY / 4 {
+                self.window.drain(..self.front);
+            } else {
+                self.stride *= 2;
+                let stride = self.stride;
+                self.window.drain(..self.front);
+                self.window.retain(|(i, _)| i.is_multiple_of(stride));
+            }
+            self.front = 0;
+            if !index.is_multiple_of(self.stride) {
+                return;
+            }
+        }
+        self.window.push((index, sample));
+    }
+
+    /// Number of samples pushed.
+    pub fn samples_pushed(&self) -> u64 {
+        self.count
+    }
+
+    /// The candidates for the steady window, oldest first: the samples since the heading was
+    /// last a full turn behind the newest one (and a few before that), every one while they fit
+    /// in [`TURN_WINDOW_CAPACITY`], else every k-th. The newest sample is always the last.
+    pub fn retained_samples(&self) -> impl Iterator<Item = &TurnSample> + Clone {
+        let kept = &self.window[self.front..];
+        let newest_kept = kept.last().map(|(i, _)| *i + 1) == Some(self.count);
+        kept.iter()
+            .map(|(_, s)| s)
+            .chain(self.last.iter().filter(move |_| !newest_kept))
     }
 
     /// Turning-circle metrics:
@@ -163,11 +280,12 @@ impl TurnTrack {
     /// - `descent_rate_m_s`, `steady_speed_m_s`, `mean_pitch_deg`: means over the window.
     ///
     /// A case whose heading changes by less than 360° reports `null` diameters and a `note`.
+    /// The window is taken from the retained samples ([`TurnTrack`] says when they are all the
+    /// samples of the last turn).
     pub fn to_json(&self) -> Value {
-        let Some(first) = self.samples.first() else {
+        let (Some(first), Some(last)) = (self.first, self.last) else {
             return json!({ "note": "no samples" });
         };
-        let last = *self.samples.last().unwrap_or(first);
         let psi0 = first.psi_unwrapped_rad;
         let total = last.psi_unwrapped_rad - psi0;
         let turn = total.signum();
@@ -176,21 +294,19 @@ impl TurnTrack {
             let d = p - first.p_n_m;
             (c * d.x + s * d.y, turn * (-s * d.x + c * d.y))
         };
-        let at_change = |angle: f64| -> Option<(f64, f64)> {
-            let w = self.samples.windows(2).find(|w| {
-                turn * (w[1].psi_unwrapped_rad - psi0) >= angle
-                    && turn * (w[0].psi_unwrapped_rad - psi0) < angle
-            })?;
+        let at_change = |k: usize| -> Option<(f64, f64)> {
+            let dir = DIRECTIONS.iter().position(|d| *d == turn)?;
+            let (w0, w1) = self.passes[dir][k]?;
             let (a0, a1) = (
-                turn * (w[0].psi_unwrapped_rad - psi0),
-                turn * (w[1].psi_unwrapped_rad - psi0),
+                turn * (w0.psi_unwrapped_rad - psi0),
+                turn * (w1.psi_unwrapped_rad - psi0),
             );
-            let f = (angle - a0) / (a1 - a0);
-            let p = w[0].p_n_m + (w[1].p_n_m - w[0].p_n_m) * f;
+            let f = (CHANGES[k] - a0) / (a1 - a0);
+            let p = w0.p_n_m + (w1.p_n_m - w0.p_n_m) * f;
             Some(along_across(&p))
         };
-        let ninety = at_change(std::f64::consts::FRAC_PI_2);
-        let one_eighty = at_change(std::f64::consts::PI);
+        let ninety = at_change(0);
+        let one_eighty = at_change(1);
         let mut out = json!({
             "heading_change_deg": total.to_degrees(),
             "advance_m": ninety.map(|a| a.0),
@@ -219,20 +335,23 @@ impl TurnTrack {
             );
             return out;
         }
-        let start = self
-            .samples
-            .iter()
-            .rposition(|p| {
+        let kept = self.retained_samples();
+        // The last sample a full turn from the final heading starts the window.
+        let start = kept
+            .clone()
+            .enumerate()
+            .filter(|(_, p)| {
                 (last.psi_unwrapped_rad - p.psi_unwrapped_rad).abs() >= std::f64::consts::TAU
             })
-            .unwrap_or(0);
-        let window = &self.samples[start..];
-        let n = window.len() as f64;
-        let mean = |f: &dyn Fn(&TurnSample) -> f64| window.iter().map(f).sum::<f64>() / n;
-        let (_, radius) = fit_circle(window.iter().map(|p| (p.p_n_m.x, p.p_n_m.y)));
+            .last()
+            .map_or(0, |(i, _)| i);
+        let window = kept.skip(start);
+        let n = window.clone().count() as f64;
+        let mean = |f: &dyn Fn(&TurnSample) -> f64| window.clone().map(f).sum::<f64>() / n;
+        let (_, radius) = fit_circle(window.clone().map(|p| (p.p_n_m.x, p.p_n_m.y)));
         let u_h = mean(&|p| p.horizontal_speed_m_s);
         let rate = mean(&|p| p.psi_rate_rad_s.abs());
-        let w0 = window[0];
+        let w0 = *window.clone().next().unwrap_or(&last);
         map.insert("steady_turning_diameter_m".into(), json!(2.0 * radius));
         map.insert(
             "steady_turning_diameter_2u_r_m".into(),
@@ -320,6 +439,213 @@ mod tests {
             100.0f64.to_degrees() * omega,
             epsilon = 1e-9
         );
+    }
+
+    /// The analysis on the whole recorded track, every sample kept: the reference that the
+    /// bounded [`TurnTrack`] must reproduce.
+    fn whole_track_metrics(samples: &[TurnSample]) -> Value {
+        let first = samples[0];
+        let last = *samples.last().unwrap();
+        let psi0 = first.psi_unwrapped_rad;
+        let total = last.psi_unwrapped_rad - psi0;
+        let turn = total.signum();
+        let (c, s) = (psi0.cos(), psi0.sin());
+        let along_across = |p: &Vector3<f64>| {
+            let d = p - first.p_n_m;
+            (c * d.x + s * d.y, turn * (-s * d.x + c * d.y))
+        };
+        let at_change = |angle: f64| -> Option<(f64, f64)> {
+            let w = samples.windows(2).find(|w| {
+                turn * (w[1].psi_unwrapped_rad - psi0) >= angle
+                    && turn * (w[0].psi_unwrapped_rad - psi0) < angle
+            })?;
+            let (a0, a1) = (
+                turn * (w[0].psi_unwrapped_rad - psi0),
+                turn * (w[1].psi_unwrapped_rad - psi0),
+            );
+            let f = (angle - a0) / (a1 - a0);
+            Some(along_across(&(w[0].p_n_m + (w[1].p_n_m - w[0].p_n_m) * f)))
+        };
+        let ninety = at_change(std::f64::consts::FRAC_PI_2);
+        let one_eighty = at_change(std::f64::consts::PI);
+        let mut out = json!({
+            "heading_change_deg": total.to_degrees(),
+            "advance_m": ninety.map(|a| a.0),
+            "transfer_m": ninety.map(|a| a.1),
+            "tactical_diameter_m": one_eighty.map(|a| a.1),
+        });
+        if total.abs() < std::f64::consts::TAU {
+            return out;
+        }
+        let start = samples
+            .iter()
+            .rposition(|p| {
+                (last.psi_unwrapped_rad - p.psi_unwrapped_rad).abs() >= std::f64::consts::TAU
+            })
+            .unwrap_or(0);
+        let window = &samples[start..];
+        let n = window.len() as f64;
+        let mean = |f: &dyn Fn(&TurnSample) -> f64| window.iter().map(f).sum::<f64>() / n;
+        let (_, radius) = fit_circle(window.iter().map(|p| (p.p_n_m.x, p.p_n_m.y)));
+        let w0 = window[0];
+        let map = out.as_object_mut().unwrap();
+        map.insert("steady_turning_diameter_m".into(), json!(2.0 * radius));
+        map.insert(
+            "steady_turning_diameter_2u_r_m".into(),
+            json!(2.0 * mean(&|p| p.horizontal_speed_m_s) / mean(&|p| p.psi_rate_rad_s.abs())),
+        );
+        map.insert(
+            "descent_rate_m_s".into(),
+            json!((last.p_n_m.z - w0.p_n_m.z) / (last.t_s - w0.t_s)),
+        );
+        map.insert("steady_speed_m_s".into(), json!(mean(&|p| p.speed_m_s)));
+        map.insert(
+            "mean_pitch_deg".into(),
+            json!(mean(&|p| p.theta_rad).to_degrees()),
+        );
+        map.insert("steady_window_s".into(), json!([w0.t_s, last.t_s]));
+        out
+    }
+
+    /// `n` samples, t_k = k·dt, of a track with heading ψ(t) (rad) and a radius that varies by
+    /// ±1 % (so that a circle fit depends on which points it gets), sinking at 0.1 m/s, pushed
+    /// onto a [`TurnTrack`]; with every sample as pushed when `keep_all`.
+    fn track(
+        n: usize,
+        dt: f64,
+        psi: impl Fn(f64) -> f64,
+        keep_all: bool,
+    ) -> (TurnTrack, Vec<TurnSample>) {
+        use crate::math::{Attitude, EulerZyx};
+        let mut track = TurnTrack::default();
+        let mut all = Vec::new();
+        let (mut x, mut y) = (0.0, 0.0);
+        for k in 0..n {
+            let t = k as f64 * dt;
+            let rate = (psi(t + 1e-6) - psi(t - 1e-6)) / 2e-6;
+            let speed = 2.0 * (1.0 + 0.01 * (0.7 * t).sin());
+            let s = State {
+                p_n_m: Vector3::new(x, y, 3.0 + 0.1 * t),
+                attitude: Attitude::from_euler_zyx(EulerZyx {
+                    roll: 0.02,
+                    pitch: -0.1,
+                    yaw: psi(t),
+                }),
+                v_b_m_s: Vector3::new(speed, 0.0, 0.0),
+                omega_b_rad_s: Vector3::new(0.0, 0.0, rate),
+            };
+            track.push(t, &s.to_vector());
+            if keep_all {
+                all.push(track.last.unwrap());
+            }
+            let mid = psi(t + 0.5 * dt);
+            x += speed * mid.cos() * dt;
+            y += speed * mid.sin() * dt;
+        }
+        (track, all)
+    }
+
+    fn num(m: &Value, key: &str) -> f64 {
+        m[key].as_f64().unwrap_or_else(|| panic!("{key}: {m}"))
+    }
+
+    #[test]
+    fn bounded_track_gives_the_whole_track_metrics_while_the_heading_turns_one_way() {
+        // Starboard and port, a constant rate and one that builds up from rest, as a vehicle
+        // accelerating into the turn.
+        type Heading = Box<dyn Fn(f64) -> f64>;
+        let cases: [(&str, Heading); 3] = [
+            ("constant", Box::new(|t| 0.3 + 0.1 * t)),
+            ("port", Box::new(|t| -0.05 * t)),
+            (
+                "building up",
+                Box::new(|t| 0.08 * (t - 20.0 * (1.0 - (-t / 20.0).exp()))),
+            ),
+        ];
+        for (name, psi) in cases {
+            let (track, all) = track(20_001, 0.02, psi, true);
+            let m = track.to_json();
+            assert_eq!(m, whole_track_metrics(&all), "{name}");
+            assert!(m["steady_turning_diameter_m"].is_number(), "{name}: {m}");
+            // Only the last turn and a sample or so before it are kept.
+            let kept = track.retained_samples().count();
+            let turn = all
+                .iter()
+                .rev()
+                .take_while(|p| {
+                    (all[all.len() - 1].psi_unwrapped_rad - p.psi_unwrapped_rad).abs()
+                        < std::f64::consts::TAU
+                })
+                .count();
+            assert!(
+                kept <= turn + 2,
+                "{name}: {kept} kept, {turn} in the last turn"
+            );
+            assert_eq!(track.samples_pushed(), 20_001);
+        }
+    }
+
+    #[test]
+    fn a_turn_too_slow_for_the_buffer_is_thinned_with_exact_passes_and_close_window_means() {
+        // One turn per 100 000 samples (more than the 49 152 that fit unthinned), 2.5 turns.
+        let dt = 0.01;
+        let (track, all) = track(250_001, dt, |t| std::f64::consts::TAU * t / 1000.0, true);
+        assert!(track.retained_samples().count() <= TURN_WINDOW_CAPACITY);
+        assert!(track.window.capacity() <= TURN_WINDOW_CAPACITY);
+        assert!(track.stride > 1, "the window was not thinned");
+        let m = track.to_json();
+        let reference = whole_track_metrics(&all);
+        for key in [
+            "heading_change_deg",
+            "advance_m",
+            "transfer_m",
+            "tactical_diameter_m",
+        ] {
+            assert_eq!(m[key], reference[key], "{key}");
+        }
+        for key in [
+            "steady_turning_diameter_m",
+            "steady_turning_diameter_2u_r_m",
+            "steady_speed_m_s",
+            "mean_pitch_deg",
+            "descent_rate_m_s",
+        ] {
+            let (a, b) = (num(&m, key), num(&reference, key));
+            assert!((a - b).abs() <= 1e-4 * b.abs(), "{key}: {a} vs {b}");
+        }
+        // The window starts at most one stride late.
+        let start = |m: &Value| m["steady_window_s"][0].as_f64().unwrap();
+        let late = start(&m) - start(&reference);
+        assert!(
+            (0.0..track.stride as f64 * dt).contains(&late),
+            "{late} s late"
+        );
+        assert_eq!(m["steady_window_s"][1], reference["steady_window_s"][1]);
+    }
+
+    #[test]
+    fn memory_stays_bounded_without_a_turn_and_while_the_heading_wanders() {
+        // A straight run never completes a turn, so nothing is dropped: thinning bounds it.
+        let (straight, _) = track(1_000_000, 0.01, |_| 0.4, false);
+        assert!(straight.retained_samples().count() <= TURN_WINDOW_CAPACITY);
+        assert!(straight.window.capacity() <= TURN_WINDOW_CAPACITY);
+        let m = straight.to_json();
+        assert!(m["steady_turning_diameter_m"].is_null(), "{m}");
+        assert_eq!(num(&m, "heading_change_deg"), 0.0);
+        // A heading that swings back and forth while drifting round: still bounded, and the
+        // passes at 90° and 180° (read while streaming) are those of the whole track.
+        let wander = |t: f64| 0.05 * t + 0.4 * (0.5 * t).sin();
+        let (track, all) = track(200_001, 0.01, wander, true);
+        assert!(track.retained_samples().count() <= TURN_WINDOW_CAPACITY);
+        let (m, reference) = (track.to_json(), whole_track_metrics(&all));
+        for key in ["advance_m", "transfer_m", "tactical_diameter_m"] {
+            assert_eq!(m[key], reference[key], "{key}");
+        }
+        let (a, b) = (
+            num(&m, "steady_turning_diameter_m"),
+            num(&reference, "steady_turning_diameter_m"),
+        );
+        assert!((a - b).abs() <= 1e-2 * b, "{a} vs {b}");
     }
 
     #[test]

@@ -12,7 +12,7 @@ mod transition;
 
 pub use flight::{Flight, LOOPS, loop_metrics};
 pub use manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
-pub use metrics::{TrackMetrics, TurnSample, TurnTrack, fit_circle};
+pub use metrics::{TURN_WINDOW_CAPACITY, TrackMetrics, TurnSample, TurnTrack, fit_circle};
 pub use runner::{
     Driver, EVENT_TOLERANCE_S, Flow, NoObserver, Observer, RunError, RunOutcome, RunSettings,
     Sample, SimError, StopReason, simulate,

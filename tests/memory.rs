@@ -1,0 +1,187 @@
+//! Peak resident memory of long runs through the built binary stays under 30 MB and does not
+//! grow with the run's length.
+//!
+//! How it is measured: the test spawns `acutus run` and reaps the child itself with `wait4(2)`,
+//! whose `rusage` holds that one child's peak resident set size (`ru_maxrss`, KiB on Linux).
+//! This needs no external tool (`/usr/bin/time` may be missing) and, unlike
+//! `getrusage(RUSAGE_CHILDREN)`, is not mixed up with other children of the test process.
+//!
+//! Why a run of 10⁷ steps (10⁶ for the turning circle) is enough: everything a run keeps is
+//! either of fixed size or bounded independently of its length. The CSV rows are streamed
+//! through a 64 KiB buffer; the track metrics are running sums and extrema; a turning circle
+//! keeps at most `TURN_WINDOW_CAPACITY` samples for its steady window (5.2 MB; in practice one
+//! turn, about 14 000 samples at 35°); a `schedule` driver holds its breakpoints only. What
+//! grows is the per-event lists (surface crossings, zigzag reversals), a few bytes per event.
+//! So the peak of a run is reached once its first turn is complete, and the test checks both
+//! the bound and that 100 times as many steps (10 for the turning circle) add next to
+//! nothing. Each worker thread runs one case at a time, so the pool is fixed at the project
+//! machine's 2 threads (`RAYON_NUM_THREADS`).
+
+#![cfg(target_os = "linux")]
+
+use acutus::fixtures;
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+/// The budget of the issue, bytes.
+const LIMIT_BYTES: u64 = 30_000_000;
+/// What 100 times (or 10 times) as many steps may add, bytes: allocator noise, not a buffer.
+const GROWTH_BYTES: u64 = 3_000_000;
+
+/// Runs `acutus run SCENARIO -q -o DIR` on 2 worker threads; returns the child's peak resident
+/// set size in bytes, after checking that it succeeded.
+fn peak_rss_bytes(scenario: &Path, out: &Path) -> u64 {
+    let stderr_path = out.with_extension("stderr");
+    let stderr = std::fs::File::create(&stderr_path).unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_acutus"))
+        .arg("run")
+        .arg(scenario)
+        .arg("-q")
+        .arg("-o")
+        .arg(out)
+        .env("RAYON_NUM_THREADS", "2")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(stderr)
+        .spawn()
+        .expect("the acutus binary starts");
+    let pid = child.id() as libc::pid_t;
+    let mut status: libc::c_int = 0;
+    // SAFETY: `rusage` is plain old data, valid when zeroed; `wait4` writes into the two
+    // out-parameters, which live for the whole call. The child is reaped here, so `child`
+    // (dropped unwaited, which only closes its handles) must not be waited for again.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let reaped = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    drop(child);
+    assert_eq!(reaped, pid, "wait4: {}", std::io::Error::last_os_error());
+    assert!(
+        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
+        "{} failed ({status}): {}",
+        scenario.display(),
+        std::fs::read_to_string(&stderr_path).unwrap_or_default()
+    );
+    let kib = u64::try_from(usage.ru_maxrss).expect("a peak RSS is not negative");
+    assert!(kib > 0, "no peak RSS reported");
+    kib * 1024
+}
+
+/// Rows of a CSV file, header excluded.
+fn data_rows(path: &Path) -> usize {
+    std::fs::read_to_string(path).unwrap().lines().count() - 1
+}
+
+#[test]
+fn a_ten_million_step_run_stays_under_30_mb_and_does_not_grow_with_its_length() {
+    // 10⁷ steps take about 5 s with the release build; an unoptimised build runs 10⁶.
+    let long: u64 = if cfg!(debug_assertions) {
+        1_000_000
+    } else {
+        10_000_000
+    };
+    let short = long / 100;
+    let decimation = 10_000;
+    let dir = tempfile::tempdir().unwrap();
+    let mut peaks = Vec::new();
+    for steps in [short, long] {
+        let name = format!("cylinder-{steps}");
+        let scenario = dir.path().join(format!("{name}.toml"));
+        std::fs::write(
+            &scenario,
+            fixtures::cylinder_long_run_toml(&name, steps, decimation),
+        )
+        .unwrap();
+        let out = dir.path().join(&name);
+        let peak = peak_rss_bytes(&scenario, &out);
+        // The run did all its steps and wrote every row (the first, every 10⁴th step).
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["cases"][0]["metrics"]["steps"], steps);
+        assert_eq!(
+            data_rows(&out.join(format!("{name}.csv"))) as u64,
+            steps / decimation + 1
+        );
+        peaks.push(peak);
+    }
+    println!(
+        "cylinder, peak RSS: {short} steps {} B, {long} steps {} B",
+        peaks[0], peaks[1]
+    );
+    assert!(
+        peaks[1] < LIMIT_BYTES,
+        "{long} steps: peak RSS {} B",
+        peaks[1]
+    );
+    assert!(
+        peaks[1] < peaks[0] + GROWTH_BYTES,
+        "{short} steps: {} B, {long} steps: {} B",
+        peaks[0],
+        peaks[1]
+    );
+}
+
+#[test]
+fn a_long_turning_circle_keeps_a_bounded_track() {
+    // The shipped sweep's 35° case of the corrected Acutus (a turn every 137 s), 10⁵ and 10⁶
+    // steps (10⁴ and 10⁵ unoptimised): every step is recorded for the turning metrics, so a
+    // track kept whole would take 72 MB at 10⁶ steps.
+    let long: u64 = if cfg!(debug_assertions) {
+        100_000
+    } else {
+        1_000_000
+    };
+    let shipped =
+        std::fs::read_to_string(fixtures::crate_dir().join("data/scenarios/turning-circle.toml"))
+            .unwrap();
+    let vehicle = fixtures::crate_dir().join("data/vehicles/acutus/vehicle.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let mut peaks = Vec::new();
+    for steps in [long / 10, long] {
+        let mut text = String::new();
+        for line in shipped.lines() {
+            let line = if line.starts_with("vehicle = ") {
+                format!("vehicle = '{}'", vehicle.display())
+            } else if line.starts_with("duration_s = ") {
+                format!("duration_s = {:?}", steps as f64 * 0.01)
+            } else if line.starts_with("decimation = ") {
+                "decimation = 10000".to_string()
+            } else if line.starts_with("rudder_deg = ") {
+                "rudder_deg = [35.0]".to_string()
+            } else {
+                line.to_string()
+            };
+            text.push_str(&line);
+            text.push('\n');
+        }
+        assert!(text.contains("dt_s = 0.01\n") && text.contains("rudder_deg = [35.0]"));
+        let scenario = dir.path().join(format!("tc-{steps}.toml"));
+        std::fs::write(&scenario, text).unwrap();
+        let out = dir.path().join(format!("tc-{steps}"));
+        let peak = peak_rss_bytes(&scenario, &out);
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        let m = &summary["cases"][0]["metrics"];
+        assert_eq!(m["steps"], steps);
+        assert!(m["steady_turning_diameter_m"].is_number(), "{m}");
+        peaks.push(peak);
+    }
+    println!(
+        "turning circle, peak RSS: {} steps {} B, {long} steps {} B",
+        long / 10,
+        peaks[0],
+        peaks[1]
+    );
+    assert!(
+        peaks[1] < LIMIT_BYTES,
+        "{long} steps: peak RSS {} B",
+        peaks[1]
+    );
+    assert!(
+        peaks[1] < peaks[0] + GROWTH_BYTES,
+        "{} steps: {} B, {long} steps: {} B",
+        long / 10,
+        peaks[0],
+        peaks[1]
+    );
+}
