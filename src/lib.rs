@@ -59,8 +59,12 @@
 //! let mut x = fixtures::at_rest_at_depth(10.0);
 //! let rk4 = Method::Rk4.tableau();
 //! for k in 0..100 {
+//!     // Inputs that may change from stage to stage come from a closure of (t, x) ...
 //!     x = vehicle.step(&rk4, k as f64 * 0.01, 0.01, &x, |_, _| Inputs::default());
 //! }
+//! // ... inputs held over a step take the cheaper `step_held`, with the same result.
+//! let held = vehicle.step_held(&rk4, 1.0, 0.01, &x, &Inputs::default());
+//! assert_eq!(held, vehicle.step(&rk4, 1.0, 0.01, &x, |_, _| Inputs::default()));
 //! assert!(x[2] < 10.0); // z decreased: it moved up
 //! ```
 
