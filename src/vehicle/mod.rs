@@ -488,7 +488,11 @@ impl Vehicle {
                     loads.thrusters[k] = t.wrench(self.thruster_voltage(k, x, inputs));
                 }
             }
-            Medium::Air if inputs.rotors_on => loads.rotors = self.rotor_wrench(x, inputs, &w),
+            Medium::Air if inputs.rotors_on => {
+                let mut p = Prepared::empty();
+                p.update(self, inputs);
+                loads.rotors = self.rotor_wrench(x, &p, &w);
+            }
             Medium::Air => {}
             Medium::Blend => {
                 let mut p = Prepared::empty();
@@ -507,31 +511,7 @@ impl Vehicle {
 
     /// The rotors' wrench in {b}: thrust, drag torque and the gyroscopic torque -ω × Σ h_i.
     #[inline]
-    fn rotor_wrench(
-        &self,
-        x: &StateVector,
-        inputs: &Inputs,
-        omega_b: &Vector3<f64>,
-    ) -> Vector6<f64> {
-        let mut tau = Vector6::zeros();
-        let mut h = Vector3::zeros();
-        for (k, r) in self.aerial.rotors.iter().enumerate() {
-            let w = self.rotor_speed(k, x, inputs);
-            tau += r.wrench(w);
-            h += r.angular_momentum(w);
-        }
-        let g = -omega_b.cross(&h);
-        tau + Vector6::new(0.0, 0.0, 0.0, g.x, g.y, g.z)
-    }
-
-    /// [`Vehicle::rotor_wrench`] with prepared inputs.
-    #[inline]
-    fn rotor_wrench_prepared(
-        &self,
-        x: &StateVector,
-        p: &Prepared,
-        omega_b: &Vector3<f64>,
-    ) -> Vector6<f64> {
+    fn rotor_wrench(&self, x: &StateVector, p: &Prepared, omega_b: &Vector3<f64>) -> Vector6<f64> {
         let mut tau = Vector6::zeros();
         let mut h = Vector3::zeros();
         for (k, r) in self.aerial.rotors.iter().enumerate() {
@@ -594,7 +574,7 @@ impl Vehicle {
                     tau += p.thruster_wrench(t, k, x);
                 }
             }
-            Medium::Air if p.rotors_on => tau += self.rotor_wrench_prepared(x, p, &omega_b),
+            Medium::Air if p.rotors_on => tau += self.rotor_wrench(x, p, &omega_b),
             Medium::Air => {}
             Medium::Blend => {}
         }
