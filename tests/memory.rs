@@ -66,6 +66,20 @@ fn peak_rss_bytes(scenario: &Path, out: &Path) -> u64 {
 }
 
 /// Rows of a CSV file, header excluded.
+/// The longer run's peak is under [`LIMIT_BYTES`] and within [`GROWTH_BYTES`] of the shorter
+/// run's: memory does not grow with the run's length.
+fn assert_bounded(what: &str, [short, long]: [u64; 2], [short_peak, long_peak]: [u64; 2]) {
+    println!("{what}, peak RSS: {short} steps {short_peak} B, {long} steps {long_peak} B");
+    assert!(
+        long_peak < LIMIT_BYTES,
+        "{what}, {long} steps: peak RSS {long_peak} B"
+    );
+    assert!(
+        long_peak < short_peak + GROWTH_BYTES,
+        "{what}: {short} steps {short_peak} B, {long} steps {long_peak} B"
+    );
+}
+
 fn data_rows(path: &Path) -> usize {
     std::fs::read_to_string(path).unwrap().lines().count() - 1
 }
@@ -103,21 +117,7 @@ fn a_ten_million_step_run_stays_under_30_mb_and_does_not_grow_with_its_length() 
         );
         peaks.push(peak);
     }
-    println!(
-        "cylinder, peak RSS: {short} steps {} B, {long} steps {} B",
-        peaks[0], peaks[1]
-    );
-    assert!(
-        peaks[1] < LIMIT_BYTES,
-        "{long} steps: peak RSS {} B",
-        peaks[1]
-    );
-    assert!(
-        peaks[1] < peaks[0] + GROWTH_BYTES,
-        "{short} steps: {} B, {long} steps: {} B",
-        peaks[0],
-        peaks[1]
-    );
+    assert_bounded("cylinder", [short, long], [peaks[0], peaks[1]]);
 }
 
 #[test]
@@ -166,22 +166,5 @@ fn a_long_turning_circle_keeps_a_bounded_track() {
         assert!(m["steady_turning_diameter_m"].is_number(), "{m}");
         peaks.push(peak);
     }
-    println!(
-        "turning circle, peak RSS: {} steps {} B, {long} steps {} B",
-        long / 10,
-        peaks[0],
-        peaks[1]
-    );
-    assert!(
-        peaks[1] < LIMIT_BYTES,
-        "{long} steps: peak RSS {} B",
-        peaks[1]
-    );
-    assert!(
-        peaks[1] < peaks[0] + GROWTH_BYTES,
-        "{} steps: {} B, {long} steps: {} B",
-        long / 10,
-        peaks[0],
-        peaks[1]
-    );
+    assert_bounded("turning circle", [long / 10, long], [peaks[0], peaks[1]]);
 }
