@@ -692,18 +692,8 @@ mod tests {
             prop_assume!(h.norm() > 0.1 && h.normalize().x.abs() < 0.99);
             let arm = Vector3::from_fn(|i, _| if arm_zeros[i] { 0.0 } else { arm[i] });
             let rotation = if flow_angle { CpArm::FlowAngleEq9 } else { CpArm::Deflection };
-            let s = ControlSurface::new(
-                "s",
-                SurfaceKind::Rudder,
-                0.01,
-                Vector3::zeros(),
-                Unit::new_normalize(h),
-                table(),
-                (0, 1),
-                (-1.0, 1.0),
-                rotational_flow,
-            )
-            .with_arm(Vector3::from(r_hinge), arm, rotation);
+            let s = plate(SurfaceKind::Rudder, 0.01, Vector3::zeros(), h, rotational_flow)
+                .with_arm(Vector3::from(r_hinge), arm, rotation);
             let (v, w) = (Vector3::from(v), Vector3::from(w));
             let fast = s.loads(delta, &v, &w, 1000.0);
             prop_assert_eq!(fast, loads_with_nalgebra(&s, delta, &v, &w, 1000.0));
@@ -739,18 +729,8 @@ mod tests {
             // step-by-step one give the same loads to rounding.
             let h = Vector3::new(0.0, hinge_angle.cos(), hinge_angle.sin());
             let arm = if zero_arm { Vector3::zeros() } else { Vector3::from(arm) };
-            let s = ControlSurface::new(
-                "s",
-                SurfaceKind::Flap,
-                0.02,
-                Vector3::zeros(),
-                Unit::new_normalize(h),
-                table(),
-                (0, 1),
-                (-1.0, 1.0),
-                rotational_flow,
-            )
-            .with_arm(Vector3::from(r_hinge), arm, CpArm::Deflection);
+            let s = plate(SurfaceKind::Flap, 0.02, Vector3::zeros(), h, rotational_flow)
+                .with_arm(Vector3::from(r_hinge), arm, CpArm::Deflection);
             let (v, w) = (Vector3::from(v), Vector3::from(w));
             let pose = s.pose(delta, ControlSurface::sin_cos(delta));
             prop_assert!(pose.plane.is_some());
@@ -768,15 +748,11 @@ mod tests {
 
     #[test]
     fn oblique_hinge_and_flow_angle_arm_take_the_general_evaluation() {
-        let oblique = ControlSurface::new(
-            "s",
+        let oblique = plate(
             SurfaceKind::Rudder,
             0.01,
             Vector3::new(-0.3, 0.0, 0.0),
-            Unit::new_normalize(Vector3::new(0.2, 0.0, -1.0)),
-            table(),
-            (0, 1),
-            (-1.0, 1.0),
+            Vector3::new(0.2, 0.0, -1.0),
             true,
         );
         assert!(
@@ -815,6 +791,27 @@ mod tests {
             Extrapolation::Clamp,
         )
         .unwrap()
+    }
+
+    /// A plate of `table()` with limits ±1 rad, its hinge along `hinge` (normalised).
+    fn plate(
+        kind: SurfaceKind,
+        area_m2: f64,
+        r_cp_m: Vector3<f64>,
+        hinge: Vector3<f64>,
+        rotational_flow: bool,
+    ) -> ControlSurface {
+        ControlSurface::new(
+            kind.as_str(),
+            kind,
+            area_m2,
+            r_cp_m,
+            Unit::new_normalize(hinge),
+            table(),
+            (0, 1),
+            (-1.0, 1.0),
+            rotational_flow,
+        )
     }
 
     fn rudder(r: Vector3<f64>, rotational_flow: bool) -> ControlSurface {
@@ -913,15 +910,11 @@ mod tests {
     #[test]
     fn arm_follows_the_plate_or_the_paper_flow_angle() {
         // Flap hinged at x = -0.09 m with a 0.075 m arm aft, hinge +y (the published flap).
-        let base = ControlSurface::new(
-            "flap",
+        let base = plate(
             SurfaceKind::Flap,
             0.02,
             Vector3::zeros(),
-            Unit::new_normalize(Vector3::y()),
-            table(),
-            (0, 1),
-            (-1.0, 1.0),
+            Vector3::y(),
             false,
         );
         let hinge = Vector3::new(-0.09, 0.138, 0.03);
