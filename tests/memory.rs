@@ -6,16 +6,18 @@
 //! This needs no external tool (`/usr/bin/time` may be missing) and, unlike
 //! `getrusage(RUSAGE_CHILDREN)`, is not mixed up with other children of the test process.
 //!
-//! Why a run of 10⁷ steps (10⁶ for the turning circle) is enough: everything a run keeps is
-//! either of fixed size or bounded independently of its length. The CSV rows are streamed
-//! through a 64 KiB buffer; the track metrics are running sums and extrema; a turning circle
-//! keeps at most `TURN_WINDOW_CAPACITY` samples for its steady window (5.2 MB; in practice one
-//! turn, about 14 000 samples at 35°); a `schedule` driver holds its breakpoints only. What
-//! grows is the per-event lists (surface crossings, zigzag reversals), a few bytes per event.
-//! So the peak of a run is reached once its first turn is complete, and the test checks both
-//! the bound and that 100 times as many steps (10 for the turning circle) add next to
-//! nothing. Each worker thread runs one case at a time, so the pool is fixed at the project
-//! machine's 2 threads (`RAYON_NUM_THREADS`).
+//! Why a run of 10⁷ steps (10⁶ for the turning circle, the hover and the transition) is
+//! enough: everything a run keeps is either of fixed size or bounded independently of its
+//! length. The CSV rows are streamed through a 64 KiB buffer; the track metrics are running sums
+//! and extrema; a turning circle keeps at most `TURN_WINDOW_CAPACITY` samples for its steady
+//! window (5.2 MB; in practice one turn, about 14 000 samples at 35°); a hover's or flight's
+//! loop metrics are running values; a transition's flight phase keeps at most
+//! `FLIGHT_BUFFER_CAPACITY` samples (4.7 MB); a `schedule` driver holds its breakpoints only.
+//! What grows is the per-event lists (surface crossings, zigzag reversals), a few bytes per
+//! event. So the peak of a run is reached once its bounded buffers are full, and the test checks
+//! both the bound and that 100 times as many steps (10 for the others) add next to nothing. Each
+//! worker thread runs one case at a time, so the pool is fixed at the project machine's 2
+//! threads (`RAYON_NUM_THREADS`).
 
 #![cfg(target_os = "linux")]
 
@@ -80,6 +82,38 @@ fn assert_bounded(what: &str, [short, long]: [u64; 2], [short_peak, long_peak]: 
     );
 }
 
+/// A shipped scenario (`data/scenarios/NAME`) with its vehicle path made absolute and each line
+/// that starts with one of the `replacements`' prefixes replaced by its text (each must occur).
+fn shipped_with(name: &str, replacements: &[(&str, String)]) -> String {
+    let shipped =
+        std::fs::read_to_string(fixtures::crate_dir().join("data/scenarios").join(name)).unwrap();
+    let vehicle = fixtures::crate_dir().join("data/vehicles/acutus/vehicle.toml");
+    let mut used = vec![false; replacements.len()];
+    let mut text = String::new();
+    for line in shipped.lines() {
+        let line = if line.starts_with("vehicle = ") {
+            format!("vehicle = '{}'", vehicle.display())
+        } else if let Some(k) = replacements.iter().position(|(p, _)| line.starts_with(p)) {
+            used[k] = true;
+            replacements[k].1.clone()
+        } else {
+            line.to_string()
+        };
+        text.push_str(&line);
+        text.push('\n');
+    }
+    assert!(
+        used.iter().all(|u| *u),
+        "{name}: {replacements:?} not all found"
+    );
+    text
+}
+
+/// The summary a run wrote to `out`.
+fn summary(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
 fn data_rows(path: &Path) -> usize {
     std::fs::read_to_string(path).unwrap().lines().count() - 1
 }
@@ -107,10 +141,7 @@ fn a_ten_million_step_run_stays_under_30_mb_and_does_not_grow_with_its_length() 
         let out = dir.path().join(&name);
         let peak = peak_rss_bytes(&scenario, &out);
         // The run did all its steps and wrote every row (the first, every 10⁴th step).
-        let summary: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-                .unwrap();
-        assert_eq!(summary["cases"][0]["metrics"]["steps"], steps);
+        assert_eq!(summary(&out)["cases"][0]["metrics"]["steps"], steps);
         assert_eq!(
             data_rows(&out.join(format!("{name}.csv"))) as u64,
             steps / decimation + 1
@@ -130,41 +161,108 @@ fn a_long_turning_circle_keeps_a_bounded_track() {
     } else {
         1_000_000
     };
-    let shipped =
-        std::fs::read_to_string(fixtures::crate_dir().join("data/scenarios/turning-circle.toml"))
-            .unwrap();
-    let vehicle = fixtures::crate_dir().join("data/vehicles/acutus/vehicle.toml");
     let dir = tempfile::tempdir().unwrap();
     let mut peaks = Vec::new();
     for steps in [long / 10, long] {
-        let mut text = String::new();
-        for line in shipped.lines() {
-            let line = if line.starts_with("vehicle = ") {
-                format!("vehicle = '{}'", vehicle.display())
-            } else if line.starts_with("duration_s = ") {
-                format!("duration_s = {:?}", steps as f64 * 0.01)
-            } else if line.starts_with("decimation = ") {
-                "decimation = 10000".to_string()
-            } else if line.starts_with("rudder_deg = ") {
-                "rudder_deg = [35.0]".to_string()
-            } else {
-                line.to_string()
-            };
-            text.push_str(&line);
-            text.push('\n');
-        }
-        assert!(text.contains("dt_s = 0.01\n") && text.contains("rudder_deg = [35.0]"));
+        let text = shipped_with(
+            "turning-circle.toml",
+            &[
+                (
+                    "duration_s = ",
+                    format!("duration_s = {:?}", steps as f64 * 0.01),
+                ),
+                ("decimation = ", "decimation = 10000".into()),
+                ("rudder_deg = ", "rudder_deg = [35.0]".into()),
+            ],
+        );
+        assert!(text.contains("dt_s = 0.01\n"));
         let scenario = dir.path().join(format!("tc-{steps}.toml"));
         std::fs::write(&scenario, text).unwrap();
         let out = dir.path().join(format!("tc-{steps}"));
         let peak = peak_rss_bytes(&scenario, &out);
-        let summary: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-                .unwrap();
-        let m = &summary["cases"][0]["metrics"];
+        let m = &summary(&out)["cases"][0]["metrics"];
         assert_eq!(m["steps"], steps);
         assert!(m["steady_turning_diameter_m"].is_number(), "{m}");
         peaks.push(peak);
     }
     assert_bounded("turning circle", [long / 10, long], [peaks[0], peaks[1]]);
+}
+
+#[test]
+fn a_long_hover_keeps_running_metrics() {
+    // The shipped hover (2 ms steps), 10⁵ and 10⁶ steps (10⁴ and 10⁵ unoptimised): its four
+    // loops' step-response metrics were once kept as one 72-byte sample per step, 72 MB at 10⁶.
+    let long: u64 = if cfg!(debug_assertions) {
+        100_000
+    } else {
+        1_000_000
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut peaks = Vec::new();
+    for steps in [long / 10, long] {
+        let text = shipped_with(
+            "hover.toml",
+            &[
+                (
+                    "duration_s = ",
+                    format!("duration_s = {:?}", steps as f64 * 0.002),
+                ),
+                ("decimation = ", "decimation = 10000".into()),
+            ],
+        );
+        assert!(text.contains("dt_s = 0.002\n"));
+        let scenario = dir.path().join(format!("hover-{steps}.toml"));
+        std::fs::write(&scenario, text).unwrap();
+        let out = dir.path().join(format!("hover-{steps}"));
+        let peak = peak_rss_bytes(&scenario, &out);
+        let m = &summary(&out)["cases"][0]["metrics"];
+        assert_eq!(m["metrics_sample_stride"], 1, "{m}");
+        // Settled long before the end: the late error of the altitude loop is tiny.
+        let late = m["altitude"]["max_abs_error_late"].as_f64().unwrap();
+        assert!(late < 1e-3, "{m}");
+        peaks.push(peak);
+    }
+    assert_bounded("hover", [long / 10, long], [peaks[0], peaks[1]]);
+}
+
+#[test]
+fn a_long_flight_phase_is_thinned_to_a_bounded_buffer() {
+    // The shipped water-to-air transition (4 ms steps) run long enough that its final flight
+    // phase takes about 10⁵ and 10⁶ steps (10⁴ and 10⁵ unoptimised): a flight phase ends at an
+    // event, so its samples are buffered, at most 65 536 of them.
+    let long: u64 = if cfg!(debug_assertions) {
+        100_000
+    } else {
+        1_000_000
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut peaks = Vec::new();
+    for steps in [long / 10, long] {
+        let text = shipped_with(
+            "water-to-air.toml",
+            &[
+                (
+                    "duration_s = ",
+                    format!("duration_s = {:?}", steps as f64 * 0.004),
+                ),
+                ("decimation = ", "decimation = 10000".into()),
+            ],
+        );
+        assert!(text.contains("dt_s = 0.004\n"));
+        let scenario = dir.path().join(format!("w2a-{steps}.toml"));
+        std::fs::write(&scenario, text).unwrap();
+        let out = dir.path().join(format!("w2a-{steps}"));
+        let peak = peak_rss_bytes(&scenario, &out);
+        let m = &summary(&out)["cases"][0]["metrics"]["flight"][0]["metrics"];
+        // The phase's samples, thinned to at most 65 536: a stride of at least n / 65 536.
+        let stride = m["metrics_sample_stride"].as_u64().unwrap();
+        assert!(stride.is_power_of_two(), "{m}");
+        assert!(
+            stride * 65_536 >= steps * 9 / 10 && stride * 65_536 / 2 < steps,
+            "{m}"
+        );
+        assert!(m["altitude"]["final_reference"].is_number(), "{m}");
+        peaks.push(peak);
+    }
+    assert_bounded("flight phase", [long / 10, long], [peaks[0], peaks[1]]);
 }

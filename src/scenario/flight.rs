@@ -1,7 +1,8 @@
 //! Flight scenarios (`hover`, `flight`): the vehicle's autopilot tracking setpoint schedules in
 //! air, with step-response metrics per loop.
 
-use super::runner::{Driver, Flow};
+use super::response::{LoopResponse, loop_metrics};
+use super::runner::{Driver, Flow, RunSettings};
 use super::signal::Signal;
 use crate::actuators::Rotor;
 use crate::control::{Autopilot, AutopilotMemory, Setpoints, measure};
@@ -11,6 +12,93 @@ use serde_json::{Value, json};
 /// The loops whose responses are analysed, in setpoint order.
 pub const LOOPS: [&str; 4] = ["altitude", "roll", "pitch", "yaw"];
 
+/// The most samples a flight keeps for its metrics when the number it will take is not known
+/// in advance (a `transition`'s flight phase, which ends at an event): 65 536 samples of 72
+/// bytes, 4.7 MB. A longer phase is thinned to every 2nd, 4th, … sample.
+pub const FLIGHT_BUFFER_CAPACITY: usize = 1 << 16;
+
+/// One sample for the metrics: t, then (reference, response) per loop in SI (m, rad).
+type FlightSample = [f64; 9];
+
+/// What a flight keeps for its metrics.
+#[derive(Debug, Clone)]
+enum Record {
+    /// The run's time grid is known (a `hover` or `flight` run): running values, a few hundred
+    /// bytes whatever the length.
+    Running {
+        /// Per loop, in the loop's unit (m, deg).
+        loops: Box<[LoopResponse; 4]>,
+        /// Σ (h_ref − h)², m².
+        square_error_sum: f64,
+    },
+    /// The number of samples is not known in advance: at most [`FLIGHT_BUFFER_CAPACITY`].
+    Buffered(Thinned<FlightSample>),
+}
+
+/// A series kept in bounded memory: every `stride`-th value pushed, and the last one. The
+/// stride starts at 1 and doubles each time `capacity` values are kept, dropping every other
+/// one, so what is kept is always the values at multiples of the stride.
+#[derive(Debug, Clone)]
+struct Thinned<T> {
+    kept: Vec<T>,
+    capacity: usize,
+    stride: u64,
+    seen: u64,
+    last: Option<T>,
+}
+
+impl<T: Copy> Thinned<T> {
+    fn new(capacity: usize) -> Self {
+        Self {
+            kept: Vec::new(),
+            capacity: capacity.max(2),
+            stride: 1,
+            seen: 0,
+            last: None,
+        }
+    }
+
+    fn push(&mut self, v: T) {
+        if self.seen.is_multiple_of(self.stride) {
+            if self.kept.len() == self.capacity {
+                let mut k = 0;
+                self.kept.retain(|_| {
+                    k += 1;
+                    k % 2 == 1
+                });
+                self.stride *= 2;
+            }
+            if self.seen.is_multiple_of(self.stride) {
+                self.kept.push(v);
+            }
+        }
+        self.seen += 1;
+        self.last = Some(v);
+    }
+
+    /// The kept values in order, ending with the last value pushed.
+    fn values(&self) -> impl Iterator<Item = &T> {
+        let last_dropped = self.seen > 0 && !(self.seen - 1).is_multiple_of(self.stride);
+        self.kept
+            .iter()
+            .chain(self.last.iter().filter(move |_| last_dropped))
+    }
+}
+
+/// The factor from SI to the loop's reported unit: m for altitude, degrees for the angles.
+fn loop_scale(k: usize) -> f64 {
+    if k == 0 {
+        1.0
+    } else {
+        180.0 / std::f64::consts::PI
+    }
+}
+
+/// The loop's reported unit.
+fn loop_unit(k: usize) -> &'static str {
+    if k == 0 { "m" } else { "deg" }
+}
+
 /// Flies the vehicle's autopilot in air with setpoints from signals: altitude (m, positive up:
 /// -z), roll, pitch, yaw (rad).
 #[derive(Debug, Clone)]
@@ -19,7 +107,7 @@ pub struct Flight {
     rotors: Vec<Rotor>,
     setpoints: [Signal; 4],
     memory: Option<AutopilotMemory>,
-    samples: Vec<[f64; 9]>,
+    record: Record,
 }
 
 impl Flight {
@@ -30,8 +118,20 @@ impl Flight {
             rotors,
             setpoints,
             memory: None,
-            samples: Vec::new(),
+            record: Record::Buffered(Thinned::new(FLIGHT_BUFFER_CAPACITY)),
         }
+    }
+
+    fn plan_running(&mut self, settings: &RunSettings) {
+        let steps = settings.steps();
+        let end = self.setpoints_at(settings.time(steps));
+        let finals = [end.altitude_m, end.roll_rad, end.pitch_rad, end.yaw_rad];
+        self.record = Record::Running {
+            loops: Box::new(std::array::from_fn(|k| {
+                LoopResponse::new(steps + 1, finals[k] * loop_scale(k))
+            })),
+            square_error_sum: 0.0,
+        };
     }
 
     /// The setpoints at time `t`.
@@ -68,7 +168,7 @@ impl Flight {
     fn record(&mut self, t: f64, x: &StateVector) {
         let m = measure(x);
         let sp = self.setpoints_at(t);
-        self.samples.push([
+        let sample = [
             t,
             sp.altitude_m,
             m.altitude_m,
@@ -78,109 +178,76 @@ impl Flight {
             m.euler.pitch,
             sp.yaw_rad,
             m.euler.yaw,
-        ]);
+        ];
+        match &mut self.record {
+            Record::Running {
+                loops,
+                square_error_sum,
+            } => {
+                for (k, r) in loops.iter_mut().enumerate() {
+                    let scale = loop_scale(k);
+                    r.push((t, sample[1 + 2 * k] * scale, sample[2 + 2 * k] * scale));
+                }
+                *square_error_sum += (sample[1] - sample[2]).powi(2);
+            }
+            Record::Buffered(series) => series.push(sample),
+        }
     }
 
-    /// Metrics per loop ([`loop_metrics`]) and the altitude tracking RMSE over the run.
+    /// Metrics per loop ([`LoopResponse`]), the altitude tracking RMSE over the run and how
+    /// the samples were kept: `metrics_sample_stride` is 1 when every sample counted, k when a
+    /// buffered flight phase longer than [`FLIGHT_BUFFER_CAPACITY`] samples was thinned to every
+    /// k-th sample (and the last).
     pub fn to_json(&self) -> Value {
         let mut out = serde_json::Map::new();
-        for (k, name) in LOOPS.iter().enumerate() {
-            let scale = if k == 0 {
-                1.0
-            } else {
-                180.0 / std::f64::consts::PI
-            };
-            let series: Vec<(f64, f64, f64)> = self
-                .samples
-                .iter()
-                .map(|s| (s[0], s[1 + 2 * k] * scale, s[2 + 2 * k] * scale))
-                .collect();
-            let unit = if k == 0 { "m" } else { "deg" };
-            out.insert((*name).to_string(), loop_metrics(&series, unit));
+        let (loops, rmse, stride) = match &self.record {
+            Record::Running {
+                loops,
+                square_error_sum,
+            } => {
+                let n = loops[0].len().max(1) as f64;
+                let json: Vec<Value> = (0..4).map(|k| loops[k].to_json(loop_unit(k))).collect();
+                (json, (square_error_sum / n).sqrt(), 1)
+            }
+            Record::Buffered(series) => {
+                let kept: Vec<&FlightSample> = series.values().collect();
+                let json = (0..4)
+                    .map(|k| {
+                        let scale = loop_scale(k);
+                        let series: Vec<(f64, f64, f64)> = kept
+                            .iter()
+                            .map(|s| (s[0], s[1 + 2 * k] * scale, s[2 + 2 * k] * scale))
+                            .collect();
+                        loop_metrics(&series, loop_unit(k))
+                    })
+                    .collect();
+                let n = kept.len().max(1) as f64;
+                let sum = kept
+                    .iter()
+                    .map(|s| (s[1] - s[2]).powi(2))
+                    .fold(0.0, |a, b| a + b);
+                (json, (sum / n).sqrt(), series.stride)
+            }
+        };
+        for (name, m) in LOOPS.iter().zip(loops) {
+            out.insert((*name).to_string(), m);
         }
-        let n = self.samples.len().max(1) as f64;
-        let rmse = (self
-            .samples
-            .iter()
-            .map(|s| (s[1] - s[2]).powi(2))
-            .sum::<f64>()
-            / n)
-            .sqrt();
         out.insert("altitude_rmse_m".into(), json!(rmse));
+        out.insert("metrics_sample_stride".into(), json!(stride));
         Value::Object(out)
     }
 }
 
-/// Step-response metrics of one loop from samples (t, reference, response), in the loop's unit:
-/// the last interval over which the reference changes, from r0 to r1 starting at t_a, is the
-/// step (a ramp counts as one). `rise_time_s`: from 10 % to 90 % of r1 - r0; `overshoot_pct`:
-/// the largest excursion beyond r1 in the direction of the step, per cent of |r1 - r0|;
-/// `settling_time_s`: from t_a until the response stays within 2 % of |r1 - r0| of r1 (or within
-/// 1e-3 of the unit when there is no step); `steady_state_error`: r1 minus the mean response over
-/// the last 10 % of the run; `max_abs_error_late`: the largest |r - y| over the last half.
-pub fn loop_metrics(s: &[(f64, f64, f64)], unit: &str) -> Value {
-    let Some(last) = s.last() else {
-        return json!(null);
-    };
-    let n = s.len();
-    let tail = &s[n - (n / 10).max(1)..];
-    let sse = tail.iter().map(|p| p.1 - p.2).sum::<f64>() / tail.len() as f64;
-    let late = s[n / 2..]
-        .iter()
-        .map(|p| (p.1 - p.2).abs())
-        .fold(0.0, f64::max);
-    // The last interval in which the reference moves.
-    let changing = |i: usize| (s[i + 1].1 - s[i].1).abs() > 1e-12;
-    let end = (0..n.saturating_sub(1)).rev().find(|&i| changing(i));
-    let mut m = json!({
-        "unit": unit,
-        "final_reference": last.1,
-        "steady_state_error": sse,
-        "max_abs_error_late": late,
-    });
-    let map = m.as_object_mut().expect("object");
-    let Some(end) = end else {
-        let band = 1e-3;
-        let settle = s
-            .iter()
-            .rposition(|p| (p.1 - p.2).abs() > band)
-            .map_or(0.0, |i| s[i].0 - s[0].0);
-        map.insert("step".into(), json!(null));
-        map.insert("settling_time_s".into(), json!(settle));
-        return m;
-    };
-    let start = (0..=end)
-        .rev()
-        .take_while(|&i| changing(i))
-        .last()
-        .unwrap_or(end);
-    let (t_a, r0) = (s[start].0, s[start].1);
-    let r1 = s[end + 1].1;
-    let d = r1 - r0;
-    let after = &s[start..];
-    let frac = |p: &(f64, f64, f64)| (p.2 - r0) / d;
-    let t10 = after.iter().find(|p| frac(p) >= 0.1).map(|p| p.0);
-    let t90 = after.iter().find(|p| frac(p) >= 0.9).map(|p| p.0);
-    let overshoot = after.iter().map(|p| (p.2 - r1) / d).fold(0.0, f64::max) * 100.0;
-    let band = 0.02 * d.abs();
-    let settle = after
-        .iter()
-        .rposition(|p| (p.2 - r1).abs() > band)
-        .map(|i| after.get(i + 1).map_or(f64::NAN, |p| p.0 - t_a));
-    map.insert(
-        "step".into(),
-        json!({ "from": r0, "to": r1, "start_s": t_a }),
-    );
-    map.insert(
-        "rise_time_s".into(),
-        json!(t10.zip(t90).map(|(a, b)| b - a)),
-    );
-    map.insert("overshoot_pct".into(), json!(overshoot));
-    map.insert("settling_time_s".into(), json!(settle.unwrap_or(0.0)));
-    m
-}
-
 impl Driver for Flight {
+    /// Plans the metrics for a run on `settings`' time grid: samples at t₀ and at every step
+    /// end, `settings.steps() + 1` in all, the last at `settings.time(steps)`. The metrics are
+    /// then running values in constant memory (see [`LoopResponse`]); without a plan (a
+    /// flight phase, whose end is an event) the samples are buffered, at most
+    /// [`FLIGHT_BUFFER_CAPACITY`] of them.
+    fn plan(&mut self, settings: &RunSettings) {
+        self.plan_running(settings);
+    }
+
     /// Sets the controller's states and starts the rotors at their first commanded speeds
     /// (a flight starts in the air, rotors turning), then records the first sample.
     fn initialize(&mut self, t0: f64, x: &mut StateVector) {
@@ -239,5 +306,30 @@ impl Driver for Flight {
             sp.pitch_rad.to_degrees(),
             sp.yaw_rad.to_degrees(),
         ]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_thinned_series_keeps_the_multiples_of_its_stride_and_the_last_value() {
+        for n in [0u64, 1, 7, 8, 9, 16, 17, 100, 1000] {
+            let mut t = Thinned::new(8);
+            for v in 0..n {
+                t.push(v);
+            }
+            let kept: Vec<u64> = t.values().copied().collect();
+            assert!(kept.len() <= 9, "{n}: {kept:?}");
+            // The stride is the smallest power of two that keeps ceil(n / stride) ≤ 8.
+            let stride = (1..).map(|j| 1u64 << j >> 1).find(|s| n.div_ceil(*s) <= 8);
+            assert_eq!(t.stride, stride.unwrap(), "{n}");
+            let mut expected: Vec<u64> = (0..n).step_by(t.stride as usize).collect();
+            if n > 0 && (n - 1) % t.stride != 0 {
+                expected.push(n - 1);
+            }
+            assert_eq!(kept, expected, "{n}");
+        }
     }
 }

@@ -5,14 +5,16 @@ mod build;
 mod flight;
 mod manoeuvre;
 mod metrics;
+mod response;
 mod runner;
 mod schedule;
 mod signal;
 mod transition;
 
-pub use flight::{Flight, LOOPS, loop_metrics};
+pub use flight::{FLIGHT_BUFFER_CAPACITY, Flight, LOOPS};
 pub use manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
 pub use metrics::{TURN_WINDOW_CAPACITY, TrackMetrics, TurnSample, TurnTrack, fit_circle};
+pub use response::{LoopResponse, loop_metrics};
 pub use runner::{
     Driver, EVENT_TOLERANCE_S, Flow, NoObserver, Observer, RunError, RunOutcome, RunSettings,
     Sample, SimError, StopReason, simulate,

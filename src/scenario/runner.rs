@@ -65,6 +65,13 @@ pub enum StopReason {
 
 /// The inputs and discrete logic of a manoeuvre.
 pub trait Driver {
+    /// Called once, before [`Driver::initialize`], with the settings of the run: if it goes to
+    /// its end, the run samples t₀ and every step end, at `settings.time(k)` for
+    /// k = 0..=`settings.steps()`. A driver whose metrics depend on the whole series (the
+    /// flight's windows over its last samples) uses it to keep running values instead of the
+    /// series.
+    fn plan(&mut self, _settings: &RunSettings) {}
+
     /// Sets the driver's continuous states (controller memory, actuator states) in the initial
     /// state vector, before the first sample.
     fn initialize(&mut self, _t0: f64, _x: &mut StateVector) {}
@@ -115,6 +122,9 @@ pub trait Driver {
 }
 
 impl<D: Driver + ?Sized> Driver for Box<D> {
+    fn plan(&mut self, settings: &RunSettings) {
+        (**self).plan(settings)
+    }
     fn initialize(&mut self, t0: f64, x: &mut StateVector) {
         (**self).initialize(t0, x)
     }
@@ -300,6 +310,7 @@ pub fn simulate<D: Driver, O: Observer>(
     let n = settings.steps();
     let mut extras = vec![0.0; driver.extra_columns().len()];
     let mut x = *x0;
+    driver.plan(settings);
     driver.initialize(settings.time(0), &mut x);
     let mut observe = |t: f64, x: &StateVector, record: bool, driver: &D, observer: &mut O| {
         let u = driver.inputs(t, x);
