@@ -5,7 +5,7 @@
 
 use acutus::fixtures;
 use acutus::integrator::Method;
-use acutus::vehicle::Inputs;
+use acutus::vehicle::{Inputs, Stepper};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector6;
 use std::hint::black_box;
@@ -75,7 +75,9 @@ fn many_steps(c: &mut Criterion) {
 
 /// The corrected Acutus (`data/vehicles/acutus`): one RK4 step underwater (hull, three control
 /// surfaces, thruster) at 2 m/s with the rudder and flaps deflected, and one in the air (four
-/// rotors with motor lag and gyroscopic torque; the controller tick is not included).
+/// rotors with motor lag and gyroscopic torque; the controller tick is not included): with
+/// the inputs prepared afresh (`Vehicle::step_held`), through a `Stepper` kept across steps
+/// (the runner's path), and through the per-stage closure.
 fn acutus_steps(c: &mut Criterion) {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/vehicles/acutus/vehicle.toml");
@@ -91,6 +93,12 @@ fn acutus_steps(c: &mut Criterion) {
     c.bench_function("step/acutus_underwater_rk4", |b| {
         b.iter(|| vehicle.step_held(&tab, 1.0, 0.01, black_box(&x), black_box(&water)))
     });
+    // As the runner steps: one `Stepper` for the run, the inputs unchanged since the previous
+    // step (scenario inputs change at breakpoints), so nothing is prepared again.
+    let mut stepper = Stepper::new(&vehicle);
+    c.bench_function("step/acutus_underwater_rk4_stepper", |b| {
+        b.iter(|| stepper.step_held(&tab, 1.0, 0.01, black_box(&x), black_box(&water)))
+    });
     c.bench_function("step/acutus_underwater_rk4_stage_inputs", |b| {
         b.iter(|| vehicle.step(&tab, 1.0, 0.01, black_box(&x), |_, _| black_box(water)))
     });
@@ -102,6 +110,9 @@ fn acutus_steps(c: &mut Criterion) {
     air.rotors_rad_s[..4].copy_from_slice(&[540.0, 560.0, 550.0, 545.0]);
     c.bench_function("step/acutus_air_rk4", |b| {
         b.iter(|| vehicle.step_held(&tab, 1.0, 0.004, black_box(&x), black_box(&air)))
+    });
+    c.bench_function("step/acutus_air_rk4_stepper", |b| {
+        b.iter(|| stepper.step_held(&tab, 1.0, 0.004, black_box(&x), black_box(&air)))
     });
     c.bench_function("step/acutus_air_rk4_stage_inputs", |b| {
         b.iter(|| vehicle.step(&tab, 1.0, 0.004, black_box(&x), |_, _| black_box(air)))

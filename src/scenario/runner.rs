@@ -4,7 +4,7 @@
 use crate::config::InputTiming;
 use crate::integrator::{ButcherTableau, Method};
 use crate::output::OutputError;
-use crate::vehicle::{Inputs, State, StateVector, Vehicle};
+use crate::vehicle::{Inputs, State, StateVector, Stepper, Vehicle};
 
 /// Settings of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -267,7 +267,7 @@ pub enum RunError {
 }
 
 fn advance<D: Driver>(
-    vehicle: &Vehicle,
+    stepper: &mut Stepper<'_>,
     tableau: &ButcherTableau,
     timing: InputTiming,
     t: f64,
@@ -278,9 +278,9 @@ fn advance<D: Driver>(
     match timing {
         InputTiming::Held => {
             let u = driver.inputs(t, x);
-            vehicle.step_held(tableau, t, h, x, &u)
+            stepper.step_held(tableau, t, h, x, &u)
         }
-        InputTiming::Stage => vehicle.step(tableau, t, h, x, |ts, xs| {
+        InputTiming::Stage => stepper.step(tableau, t, h, x, |ts, xs| {
             if ts > t {
                 driver.inputs_before(ts, xs)
             } else {
@@ -308,6 +308,7 @@ pub fn simulate<D: Driver, O: Observer>(
     let tableau = settings.method.tableau();
     let timing = settings.input_timing;
     let n = settings.steps();
+    let mut stepper = Stepper::new(vehicle);
     let mut extras = vec![0.0; driver.extra_columns().len()];
     let mut x = *x0;
     driver.plan(settings);
@@ -344,7 +345,7 @@ pub fn simulate<D: Driver, O: Observer>(
                 _ => t_end,
             };
             let h = target - t;
-            let next = advance(vehicle, &tableau, timing, t, h, &x, driver);
+            let next = advance(&mut stepper, &tableau, timing, t, h, &x, driver);
             if !next.iter().all(|v| v.is_finite()) {
                 return Err(diverged(target, t, &x).into());
             }
@@ -365,7 +366,7 @@ pub fn simulate<D: Driver, O: Observer>(
             let mut x_hi = next;
             while hi - lo > EVENT_TOLERANCE_S {
                 let mid = 0.5 * (lo + hi);
-                let xm = advance(vehicle, &tableau, timing, t, mid, &x, driver);
+                let xm = advance(&mut stepper, &tableau, timing, t, mid, &x, driver);
                 if driver.event(t + mid, &xm).is_some_and(|g| g >= 0.0) {
                     hi = mid;
                     x_hi = xm;

@@ -622,7 +622,7 @@ impl Vehicle {
     /// `tableau.step` with [`Vehicle::derivative`]; each surface's pose (sin δ, cos δ, chord,
     /// centre of pressure) is computed once per step while its deflection stays the same from
     /// stage to stage. For inputs held over the whole step, [`Vehicle::step_held`] gives the
-    /// same result for less work.
+    /// same result for less work; a [`Stepper`] also keeps the poses from step to step.
     #[inline]
     pub fn step<F>(
         &self,
@@ -630,18 +630,12 @@ impl Vehicle {
         t: f64,
         h: f64,
         x: &StateVector,
-        mut inputs: F,
+        inputs: F,
     ) -> StateVector
     where
         F: FnMut(f64, &StateVector) -> Inputs,
     {
-        let mut p = Prepared::empty();
-        let mut next = tableau.step_into(t, h, x, |ts, xs, dx| {
-            p.update(self, &inputs(ts, xs));
-            self.derivative_into(xs, &p, dx);
-        });
-        normalize_quaternion(&mut next);
-        next
+        Stepper::new(self).step(tableau, t, h, x, inputs)
     }
 
     /// [`Vehicle::step`] with the same `inputs` at every stage (inputs held over the step, the
@@ -650,7 +644,8 @@ impl Vehicle {
     /// whose derivative can be nonzero (the rigid body, the actuator lags present, the
     /// controller slots with a nonzero `control_dot`). The result equals
     /// `self.step(tableau, t, h, x, |_, _| *inputs)` (the unused slots are carried over
-    /// unchanged, where the full update adds zeros).
+    /// unchanged, where the full update adds zeros). A [`Stepper`] does the same and keeps
+    /// what it prepared for the next step while the inputs do not change.
     #[inline]
     pub fn step_held(
         &self,
@@ -662,9 +657,22 @@ impl Vehicle {
     ) -> StateVector {
         let mut p = Prepared::empty();
         p.update(self, inputs);
-        let live = self.live_slots(&p);
+        self.step_prepared(tableau, t, h, x, &p, self.live_slots(&p))
+    }
+
+    /// One step with prepared held inputs, updating the first `live` state slots.
+    #[inline(always)]
+    fn step_prepared(
+        &self,
+        tableau: &ButcherTableau,
+        t: f64,
+        h: f64,
+        x: &StateVector,
+        p: &Prepared,
+        live: usize,
+    ) -> StateVector {
         let mut next =
-            tableau.step_prefix(t, h, x, live, |_, xs, dx| self.derivative_into(xs, &p, dx));
+            tableau.step_prefix(t, h, x, live, |_, xs, dx| self.derivative_into(xs, p, dx));
         normalize_quaternion(&mut next);
         next
     }
@@ -777,6 +785,139 @@ impl Vehicle {
         }
         terms
     }
+}
+
+/// Steps one vehicle from step to step, keeping what its inputs alone determine (the clamped
+/// commands, the surface poses with their sin δ and cos δ, the wrench of each thruster without
+/// a lag, the state slots that can change) while the inputs stay the same. The runner keeps
+/// one per run: scenario inputs change at breakpoints, not at every step, so most steps
+/// prepare nothing.
+///
+/// Results are those of [`Vehicle::step_held`] and [`Vehicle::step`], bit for bit: held inputs
+/// are compared bit for bit with the previous step's, and a surface pose is reused only for a
+/// deflection with the same bits. A stepper borrows its vehicle, so it cannot be used with
+/// another.
+///
+/// ```
+/// use acutus::integrator::Method;
+/// use acutus::vehicle::{Inputs, Stepper};
+///
+/// let vehicle = acutus::fixtures::buoyant_cylinder();
+/// let rk4 = Method::Rk4.tableau();
+/// let mut stepper = Stepper::new(&vehicle);
+/// let (u, mut x) = (Inputs::default(), acutus::fixtures::cylinder_in_motion());
+/// let first = vehicle.step_held(&rk4, 0.0, 0.01, &x, &u);
+/// for k in 0..100 {
+///     x = stepper.step_held(&rk4, k as f64 * 0.01, 0.01, &x, &u);
+///     if k == 0 {
+///         assert_eq!(x, first);
+///     }
+/// }
+/// ```
+#[derive(Debug, Clone)]
+pub struct Stepper<'v> {
+    vehicle: &'v Vehicle,
+    prepared: Prepared,
+    // The held inputs `prepared` and `live` were made from (None: nothing prepared, or the
+    // last step went through the per-stage path).
+    held: Option<Inputs>,
+    live: usize,
+}
+
+impl<'v> Stepper<'v> {
+    /// A stepper for `vehicle`, with nothing prepared yet.
+    pub fn new(vehicle: &'v Vehicle) -> Self {
+        Self {
+            vehicle,
+            prepared: Prepared::empty(),
+            held: None,
+            live: STATE_DIM,
+        }
+    }
+
+    /// The vehicle it steps.
+    pub fn vehicle(&self) -> &'v Vehicle {
+        self.vehicle
+    }
+
+    /// [`Vehicle::step_held`], preparing `inputs` only if they differ from the previous held
+    /// step's.
+    #[inline]
+    pub fn step_held(
+        &mut self,
+        tableau: &ButcherTableau,
+        t: f64,
+        h: f64,
+        x: &StateVector,
+        inputs: &Inputs,
+    ) -> StateVector {
+        let v = self.vehicle;
+        if !self
+            .held
+            .as_ref()
+            .is_some_and(|held| same_bits(held, inputs))
+        {
+            self.prepared.update(v, inputs);
+            self.live = v.live_slots(&self.prepared);
+            self.held = Some(*inputs);
+        }
+        v.step_prepared(tableau, t, h, x, &self.prepared, self.live)
+    }
+
+    /// [`Vehicle::step`]: the inputs at each stage, the surface poses kept while a deflection
+    /// stays the same, from stage to stage and from step to step.
+    #[inline]
+    pub fn step<F>(
+        &mut self,
+        tableau: &ButcherTableau,
+        t: f64,
+        h: f64,
+        x: &StateVector,
+        mut inputs: F,
+    ) -> StateVector
+    where
+        F: FnMut(f64, &StateVector) -> Inputs,
+    {
+        let v = self.vehicle;
+        self.held = None;
+        let p = &mut self.prepared;
+        let mut next = tableau.step_into(t, h, x, |ts, xs, dx| {
+            p.update(v, &inputs(ts, xs));
+            v.derivative_into(xs, p, dx);
+        });
+        normalize_quaternion(&mut next);
+        next
+    }
+}
+
+/// Whether two inputs are the same bit for bit (so that what was prepared from one is what the
+/// other would give: `==` takes 0.0 for −0.0 and never NaN for NaN).
+#[inline]
+fn same_bits(a: &Inputs, b: &Inputs) -> bool {
+    fn eq(a: &[f64], b: &[f64]) -> bool {
+        a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    }
+    // Destructured, so that a new field cannot be left out of the comparison.
+    let Inputs {
+        wrench_b,
+        wrench_n,
+        surfaces_rad,
+        thrusters_v,
+        rotors_rad_s,
+        medium,
+        control_dot,
+        frozen,
+        rotors_on,
+    } = a;
+    *medium == b.medium
+        && *frozen == b.frozen
+        && *rotors_on == b.rotors_on
+        && eq(surfaces_rad, &b.surfaces_rad)
+        && eq(thrusters_v, &b.thrusters_v)
+        && eq(rotors_rad_s, &b.rotors_rad_s)
+        && eq(wrench_b.as_slice(), b.wrench_b.as_slice())
+        && eq(wrench_n.as_slice(), b.wrench_n.as_slice())
+        && eq(control_dot, &b.control_dot)
 }
 
 /// The inputs of one derivative with what depends on them alone worked out: the commands
@@ -1066,6 +1207,49 @@ mod tests {
                 let held = v.step_held(&tab, 0.0, 0.01, &x, &u);
                 let general = v.step(&tab, 0.0, 0.01, &x, |_, _| u);
                 prop_assert_eq!(held, general);
+            }
+        }
+
+        #[test]
+        fn a_stepper_gives_the_fresh_steps_while_its_inputs_change(
+            changes in prop::collection::vec((0usize..6, -0.6f64..0.6), 1..12),
+            method in 0usize..4,
+        ) {
+            // A stepper keeps what it prepared while the inputs keep their bits: along a run
+            // whose inputs change in one field at a time (a deflection to another value, to
+            // -0.0 or NaN, a thruster command, the medium, a controller slot) or not at all,
+            // interleaving held and per-stage steps, every step must equal the fresh one.
+            let v = acutus_with_lagged_thruster();
+            let tab = crate::integrator::Method::ALL[method].tableau();
+            let mut stepper = Stepper::new(&v);
+            let mut x = crate::fixtures::cylinder_in_motion();
+            x[7] = 1.5;
+            let mut u = Inputs {
+                thrusters_v: [10.0, 0.0, 0.0, 0.0],
+                ..Inputs::default()
+            };
+            for (k, &(field, value)) in changes.iter().enumerate() {
+                match field {
+                    0 => u.surfaces_rad[k % 3] = value,
+                    1 => u.surfaces_rad[k % 3] = if value > 0.0 { -0.0 } else { f64::NAN },
+                    2 => u.thrusters_v[0] = 20.0 * value,
+                    3 => u.medium = if value > 0.0 { Medium::Water } else { Medium::Blend },
+                    4 => u.control_dot[k % 4] = value,
+                    _ => {}
+                }
+                let t = k as f64 * 0.01;
+                for held in [true, true, false, true] {
+                    let (ours, fresh) = if held {
+                        (stepper.step_held(&tab, t, 0.01, &x, &u), v.step_held(&tab, t, 0.01, &x, &u))
+                    } else {
+                        (stepper.step(&tab, t, 0.01, &x, |_, _| u), v.step(&tab, t, 0.01, &x, |_, _| u))
+                    };
+                    let bits = |s: &StateVector| s.iter().map(|e| e.to_bits()).collect::<Vec<_>>();
+                    prop_assert_eq!(bits(&ours), bits(&fresh));
+                    if fresh.iter().all(|e| e.is_finite()) {
+                        x = fresh;
+                    }
+                }
             }
         }
     }
