@@ -35,7 +35,8 @@ pub struct Cursor {
 }
 
 /// A table y_k(x) of one or more columns over strictly increasing x (at least 2 rows, every
-/// value finite). Stored row-major; x in SI units.
+/// value finite, neighbouring values close enough that interpolation stays finite: see
+/// `width_fault` and `step_fault`). Stored row-major; x in SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     source: PathBuf,
@@ -48,6 +49,49 @@ pub struct Table {
     // division sat on the critical path of every control-surface evaluation).
     inv_width: Vec<f64>,
     extrapolation: Extrapolation,
+}
+
+/// What keeps neighbouring breakpoints `a` then `b` (SI, finite, a < b) from being used, if
+/// anything: [`Table::locate`] computes s = (x − a)·(1 / (b − a)), so the width and its
+/// reciprocal must be finite. The reciprocal is then positive, and s is never NaN for a
+/// non-NaN x (±∞ beyond the ends, which clamping turns into 0 or 1).
+fn width_fault(a: f64, b: f64) -> Option<&'static str> {
+    let w = b - a;
+    if !w.is_finite() {
+        Some("the difference of neighbouring values must be finite")
+    } else if !(1.0 / w).is_finite() {
+        Some("the difference of neighbouring values, in SI units, must have a finite reciprocal")
+    } else {
+        None
+    }
+}
+
+/// What keeps neighbouring values `a` then `b` (finite) of a column from being interpolated,
+/// if anything: [`Table::value`] computes a + (b − a)·s. With b − a finite and a + (b − a)
+/// finite (the subtraction may round up, so the sum can overflow where b does not), every
+/// s in [0, 1] gives a finite value, as rounding is monotonic: |(b − a)·s| ≤ |b − a|, and the
+/// rounded sum lies between a and the rounded a + (b − a). Linear extrapolation takes s
+/// beyond [0, 1], where the line itself may leave the range of `f64`: no check on the table
+/// can bound that.
+fn step_fault(a: f64, b: f64) -> Option<&'static str> {
+    let d = b - a;
+    if !d.is_finite() {
+        Some("the difference of neighbouring values must be finite")
+    } else if !(a + d).is_finite() {
+        Some("interpolating between neighbouring values must stay finite")
+    } else {
+        None
+    }
+}
+
+/// A value for a message: as `Display` writes it for ordinary magnitudes, in exponent form
+/// for huge and tiny ones (`1e308`, not 309 digits).
+fn num(v: f64) -> String {
+    if v == 0.0 || (1e-5..1e16).contains(&v.abs()) {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
 }
 
 impl Table {
@@ -101,6 +145,29 @@ impl Table {
         }
         if let Some(v) = x.iter().chain(y.iter()).find(|v| !v.is_finite()) {
             return Err(err(None, format!("every value must be finite, got {v}")));
+        }
+        let row_fault = |name: &str, k: usize, w: &[f64], fault: &str| {
+            err(
+                None,
+                format!(
+                    "column {name}: {fault}: row {} has {} after {}",
+                    k + 2,
+                    num(w[1]),
+                    num(w[0])
+                ),
+            )
+        };
+        for (k, w) in x.windows(2).enumerate() {
+            if let Some(fault) = width_fault(w[0], w[1]) {
+                return Err(row_fault(x_name, k, w, fault));
+            }
+        }
+        for (name, col) in &columns {
+            for (k, w) in col.windows(2).enumerate() {
+                if let Some(fault) = step_fault(w[0], w[1]) {
+                    return Err(row_fault(name, k, w, fault));
+                }
+            }
         }
         let dx = x[1] - x[0];
         // A grid counts as uniform when every spacing matches the first to 1e-9 relative:
@@ -266,10 +333,32 @@ impl Table {
                     ),
                 ));
             }
+            if let Some(&prev) = xs.last()
+                && let Some(fault) = width_fault(prev, xv)
+            {
+                return Err(err(
+                    line,
+                    format!(
+                        "column {}: {fault}, got {} after {}",
+                        x_col.name,
+                        num(raw),
+                        num(prev_raw)
+                    ),
+                ));
+            }
             xs.push(xv);
             prev_raw = raw;
             for (k, (&i, name)) in y_idx.iter().zip(y).enumerate() {
-                cols[k].push(parse(i, name)?);
+                let v = parse(i, name)?;
+                if let Some(&prev) = cols[k].last()
+                    && let Some(fault) = step_fault(prev, v)
+                {
+                    return Err(err(
+                        line,
+                        format!("column {name}: {fault}, got {} after {}", num(v), num(prev)),
+                    ));
+                }
+                cols[k].push(v);
             }
         }
         if xs.len() < 2 {
@@ -377,6 +466,7 @@ impl Table {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use proptest::prelude::*;
     use std::io::Write;
 
     fn write(text: &str) -> tempfile::NamedTempFile {
@@ -584,5 +674,197 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains(":3: column cl: expected a finite number"), "{e}");
+    }
+
+    fn csv_error(text: &str, x: &[XColumn<'_>], y: &[&str]) -> String {
+        Table::from_csv_reader(
+            Path::new("t.csv"),
+            text.as_bytes(),
+            x,
+            y,
+            Extrapolation::Clamp,
+        )
+        .unwrap_err()
+        .to_string()
+    }
+
+    #[test]
+    fn overflowing_differences_are_rejected_with_line_column_and_values() {
+        // Each value finite, the difference of two neighbours not: y0 + (y1 - y0)·s would be
+        // inf or NaN.
+        let e = csv_error(
+            "# comment\nalpha_deg,cl,cd\n0,0,1\n10,-1e308,2\n20,1e308,4\n",
+            &[DEG],
+            &["cl", "cd"],
+        );
+        assert_eq!(
+            e,
+            "t.csv:5: column cl: the difference of neighbouring values must be finite, \
+             got 1e308 after -1e308"
+        );
+        // A finite difference that overflows when added back: at the segment's end the
+        // interpolation computes y0 + (y1 - y0) = inf (the subtraction rounds up).
+        let y0 = 3.0 * 2f64.powi(970);
+        let e = csv_error(
+            &format!("alpha_rad,cl\n0,{y0:e}\n1,{:e}\n", f64::MAX),
+            &[RAD],
+            &["cl"],
+        );
+        assert_eq!(
+            e,
+            format!(
+                "t.csv:3: column cl: interpolating between neighbouring values must stay \
+                 finite, got {:e} after {y0:e}",
+                f64::MAX
+            )
+        );
+        // Breakpoints 2e308 apart: the width is inf, 1 / width is 0.
+        let volts = [XColumn {
+            name: "voltage_v",
+            to_si: 1.0,
+        }];
+        let e = csv_error(
+            "voltage_v,thrust_n\n-1e308,0\n1e308,1\n",
+            &volts,
+            &["thrust_n"],
+        );
+        assert_eq!(
+            e,
+            "t.csv:3: column voltage_v: the difference of neighbouring values must be finite, \
+             got 1e308 after -1e308"
+        );
+        // In degrees the same numbers are 3.5e306 rad apart in SI: a finite width, accepted.
+        let t = Table::from_csv_reader(
+            Path::new("t.csv"),
+            "alpha_deg,cl\n-1e308,0\n1e308,1\n".as_bytes(),
+            &[DEG],
+            &["cl"],
+            Extrapolation::Clamp,
+        )
+        .unwrap();
+        assert_relative_eq!(t.eval(0, 0.0), 0.5, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn subnormal_widths_whose_reciprocal_overflows_are_rejected() {
+        let volts = [XColumn {
+            name: "voltage_v",
+            to_si: 1.0,
+        }];
+        let e = csv_error(
+            "voltage_v,thrust_n\n0,0\n1e-320,1\n1,2\n",
+            &volts,
+            &["thrust_n"],
+        );
+        assert_eq!(
+            e,
+            "t.csv:3: column voltage_v: the difference of neighbouring values, in SI units, \
+             must have a finite reciprocal, got 1e-320 after 0"
+        );
+        // The width is checked in SI: 1e-307° is 1.7e-309 rad, whose reciprocal overflows.
+        let e = csv_error("alpha_deg,cl\n0,0\n1e-307,1\n", &[DEG], &["cl"]);
+        assert!(
+            e.ends_with("must have a finite reciprocal, got 1e-307 after 0"),
+            "{e}"
+        );
+        // A subnormal width with a finite reciprocal interpolates.
+        let t = Table::from_csv_reader(
+            Path::new("t.csv"),
+            "voltage_v,thrust_n\n0,0\n1e-308,1\n".as_bytes(),
+            &volts,
+            &["thrust_n"],
+            Extrapolation::Clamp,
+        )
+        .unwrap();
+        assert_relative_eq!(t.eval(0, 5e-309), 0.5, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn columns_in_memory_get_the_same_checks() {
+        let build = |x: Vec<f64>, y: Vec<f64>| {
+            Table::from_columns(
+                Path::new("t"),
+                "x",
+                x,
+                vec![("y".into(), y)],
+                Extrapolation::Clamp,
+            )
+            .unwrap_err()
+            .to_string()
+        };
+        assert_eq!(
+            build(vec![0.0, 1.0, 2.0], vec![0.0, -1e308, 1e308]),
+            "t: column y: the difference of neighbouring values must be finite: \
+             row 3 has 1e308 after -1e308"
+        );
+        assert_eq!(
+            build(vec![0.0, 1.0], vec![3.0 * 2f64.powi(970), f64::MAX]),
+            format!(
+                "t: column y: interpolating between neighbouring values must stay finite: \
+                 row 2 has {:e} after {:e}",
+                f64::MAX,
+                3.0 * 2f64.powi(970)
+            )
+        );
+        assert_eq!(
+            build(vec![-1e308, 1e308], vec![0.0, 1.0]),
+            "t: column x: the difference of neighbouring values must be finite: \
+             row 2 has 1e308 after -1e308"
+        );
+        assert_eq!(
+            build(vec![0.0, 1e-320], vec![0.0, 1.0]),
+            "t: column x: the difference of neighbouring values, in SI units, must have a \
+             finite reciprocal: row 2 has 1e-320 after 0"
+        );
+    }
+
+    /// Finite values of every magnitude, with the extremes and near neighbours common enough
+    /// that overflowing differences and subnormal widths turn up.
+    fn extreme() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            Just(0.0),
+            Just(f64::MAX),
+            Just(f64::MIN),
+            Just(1e308),
+            Just(-1e308),
+            Just(3.0 * 2f64.powi(970)),
+            Just(1e-320),
+            Just(2e-320),
+            Just(f64::MIN_POSITIVE),
+            -10.0f64..10.0,
+            prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO,
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn accepted_tables_interpolate_to_finite_values(
+            mut xs in prop::collection::vec(extreme(), 2..8),
+            ys in prop::collection::vec(extreme(), 8),
+            queries in prop::collection::vec(extreme(), 16),
+        ) {
+            xs.sort_by(f64::total_cmp);
+            xs.dedup_by(|a, b| a == b);
+            prop_assume!(xs.len() >= 2);
+            let n = xs.len();
+            let columns = vec![("y".to_string(), ys[..n].to_vec())];
+            for ext in [Extrapolation::Clamp, Extrapolation::Linear] {
+                let Ok(t) = Table::from_columns(Path::new("t"), "x", xs.clone(), columns.clone(), ext)
+                else {
+                    continue;
+                };
+                // Both ends under either policy.
+                for q in [xs[0], xs[n - 1]] {
+                    prop_assert!(t.eval(0, q).is_finite(), "{ext:?} at {q}: {xs:?} {ys:?}");
+                }
+                if ext == Extrapolation::Clamp {
+                    let mids = xs.windows(2).map(|w| w[0] + (w[1] - w[0]) / 2.0);
+                    let all = queries.iter().copied().chain(xs.iter().copied()).chain(mids);
+                    for q in all.chain([f64::INFINITY, f64::NEG_INFINITY]) {
+                        prop_assert!(t.eval(0, q).is_finite(), "at {q}: {xs:?} {ys:?}");
+                    }
+                }
+            }
+        }
     }
 }
