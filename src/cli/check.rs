@@ -164,6 +164,153 @@ fn describe_vehicle(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
             t.table().source().display()
         )?;
     }
+    describe_aerial(v, out)
+}
+
+/// The aerial part: the body in air, each rotor, what hover asks of the rotors, the autopilot.
+fn describe_aerial(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
+    let air = v.aerial().hull();
+    let rb = air.rigid_body();
+    let w = air.restoring().weight_n();
+    let m = air.mass_matrix();
+    writeln!(
+        out,
+        "  in air: mass {} kg, weight W = {w:.4} N, centre of gravity {} m, M diagonal [{}] (kg, kg m^2)",
+        rb.mass_kg(),
+        v3(&air.restoring().r_g_m()),
+        (0..6)
+            .map(|i| format!("{:.4}", m[(i, i)]))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )?;
+    let (p, nu) = crate::hydro::worst_dissipation(air.damping(), 10.0, 5.0, 7);
+    if p >= 0.0 {
+        writeln!(
+            out,
+            "  aerial drag: dissipative on the grid |u,v,w| <= 10 m/s, |p,q,r| <= 5 rad/s (min nu'D(nu)nu = {p:.4} W)"
+        )?;
+    } else {
+        writeln!(
+            out,
+            "  aerial drag: NOT dissipative: nu'D(nu)nu = {p:.4} W < 0 at nu = [{}]",
+            nu.iter()
+                .map(|v| format!("{v:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )?;
+    }
+    let rpm = 30.0 / std::f64::consts::PI;
+    let rotors = v.rotors();
+    for r in rotors {
+        let (lo, hi) = r.speed_limits_rad_s();
+        let (t_max, q_max) = r.thrust_torque(hi);
+        let curve = match r.curve() {
+            crate::actuators::RotorCurve::Quadratic { k_t, k_q } => {
+                format!("k_T = {k_t:e} N s^2, k_Q = {k_q:e} N m s^2")
+            }
+            crate::actuators::RotorCurve::Tables { thrust, torque } => format!(
+                "tables {} and {}",
+                thrust.source().display(),
+                torque.source().display()
+            ),
+        };
+        writeln!(
+            out,
+            "  rotor {}: position {} m, thrust axis {}, spin {} about it, speed {:.1} to {:.1} rad/s ({:.0} to {:.0} rpm), at full speed thrust {t_max:.2} N and drag torque {q_max:.4} N m, lag {} s, inertia {} kg m^2, {curve}",
+            r.name(),
+            v3(&r.r_m()),
+            v3(&r.axis()),
+            if r.spin() > 0.0 {
+                "right-handed"
+            } else {
+                "left-handed"
+            },
+            lo,
+            hi,
+            lo * rpm,
+            hi * rpm,
+            r.time_constant_s(),
+            r.inertia_kg_m2(),
+        )?;
+    }
+    if rotors.is_empty() {
+        writeln!(out, "  rotors: none (the vehicle cannot fly)")?;
+    } else {
+        let full: f64 = rotors
+            .iter()
+            .map(|r| r.thrust_torque(r.speed_limits_rad_s().1).0)
+            .sum();
+        writeln!(
+            out,
+            "  rotors together: {full:.2} N at full speed, thrust-to-weight {:.2}",
+            full / w
+        )?;
+        // Hover, level: each rotor carries W / n along body -z. That is the trim when every
+        // axis is -z, the rotors' centroid is above the CG (no roll or pitch moment) and the
+        // drag torques cancel (no yaw moment).
+        let n = rotors.len() as f64;
+        let share = w / n;
+        let speeds: Vec<f64> = rotors.iter().map(|r| r.speed_for_thrust(share)).collect();
+        let centroid = rotors.iter().map(|r| r.r_m()).sum::<Vector3<f64>>() / n;
+        let r_g = air.restoring().r_g_m();
+        let yaw: f64 = rotors
+            .iter()
+            .zip(&speeds)
+            .map(|(r, &o)| r.spin() * r.thrust_torque(o).1)
+            .sum();
+        let torque_scale: f64 = rotors
+            .iter()
+            .zip(&speeds)
+            .map(|(r, &o)| r.thrust_torque(o).1.abs())
+            .sum();
+        let balanced = rotors.iter().all(|r| r.axis().z < -1.0 + 1e-9)
+            && (centroid.x - r_g.x).abs() < 1e-9
+            && (centroid.y - r_g.y).abs() < 1e-9
+            && yaw.abs() <= 1e-9 * torque_scale.max(f64::MIN_POSITIVE);
+        if balanced {
+            for (r, &omega) in rotors.iter().zip(&speeds) {
+                let hi = r.speed_limits_rad_s().1;
+                let reached = r.thrust_torque(omega).0 >= share * (1.0 - 1e-9);
+                writeln!(
+                    out,
+                    "  hover, level, {}: W / {n} = {share:.2} N at {omega:.1} rad/s ({:.0} rpm), {:.0} % of full speed, {:.0} % of full thrust{}",
+                    r.name(),
+                    omega * rpm,
+                    100.0 * omega / hi,
+                    100.0 * share / r.thrust_torque(hi).0,
+                    if reached {
+                        ""
+                    } else {
+                        " (NOT reached at full speed)"
+                    }
+                )?;
+            }
+        } else {
+            writeln!(
+                out,
+                "  hover: the rotors do not share the weight equally (thrust axes not all body -z, their centroid not above the CG, or drag torques that do not cancel), so no hover speed is given"
+            )?;
+        }
+    }
+    match v.autopilot() {
+        None => writeln!(
+            out,
+            "  autopilot: none (hover and flight scenarios need one)"
+        )?,
+        Some(a) => writeln!(
+            out,
+            "  autopilot: {}, {}",
+            match a {
+                crate::control::Autopilot::Direct(_) =>
+                    "direct (single-loop PIDs, throttle curve, mixer)",
+                crate::control::Autopilot::Cascade(_) => "cascade (PI-PID with allocation)",
+            },
+            match a.rate_hz() {
+                Some(hz) => format!("discrete at {hz} Hz"),
+                None => "continuous".to_string(),
+            }
+        )?,
+    }
     Ok(())
 }
 

@@ -249,6 +249,46 @@ fn check_prints_derived_quantities() {
 }
 
 #[test]
+fn check_prints_the_aerial_part_and_what_hover_needs() {
+    let out = acutus(["check", "data/vehicles/acutus/vehicle.toml"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = stdout(&out);
+    // Weight 77 N (restoring.weight_n) shared by four rotors along -z, T = k_T ω² with
+    // k_T = 6.4e-5 N s², at most 8000 rpm: ω = √(19.25 / 6.4e-5) = 548.4 rad/s, 65 % of
+    // 837.8 rad/s; full thrust 6.4e-5 · 837.76² = 44.92 N per rotor, 179.67 N in all.
+    let omega = (77.0f64 / 4.0 / 6.4e-5).sqrt();
+    let max = 8000.0 * std::f64::consts::PI / 30.0;
+    let hover = format!(
+        "hover, level, back_right: W / 4 = 19.25 N at {omega:.1} rad/s ({:.0} rpm), {:.0} % of full speed, {:.0} % of full thrust\n",
+        omega * 30.0 / std::f64::consts::PI,
+        100.0 * omega / max,
+        100.0 * 19.25 / (6.4e-5 * max * max)
+    );
+    assert!(text.contains(&hover), "{hover}\n{text}");
+    assert!(
+        text.contains(&format!(
+            "rotors together: {:.2} N at full speed, thrust-to-weight {:.2}",
+            4.0 * 6.4e-5 * max * max,
+            4.0 * 6.4e-5 * max * max / 77.0
+        )),
+        "{text}"
+    );
+    assert_eq!(text.matches("\n  rotor ").count(), 4, "{text}");
+    assert!(
+        text.contains("autopilot: cascade (PI-PID with allocation), discrete at 250 Hz"),
+        "{text}"
+    );
+    // A vehicle without rotors says it cannot fly.
+    let out = acutus(["check", "data/vehicles/cylinder/vehicle.toml"]);
+    let text = stdout(&out);
+    assert!(
+        text.contains("rotors: none (the vehicle cannot fly)"),
+        "{text}"
+    );
+    assert!(text.contains("autopilot: none"), "{text}");
+}
+
+#[test]
 fn every_shipped_toml_file_checks() {
     let mut files = Vec::new();
     for sub in ["data/scenarios", "data/vehicles"] {
