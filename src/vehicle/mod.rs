@@ -894,8 +894,13 @@ impl<'v> Stepper<'v> {
 /// other would give: `==` takes 0.0 for −0.0 and never NaN for NaN).
 #[inline]
 fn same_bits(a: &Inputs, b: &Inputs) -> bool {
+    // The differing bits of every pair ORed together, without an early exit: a loop the
+    // compiler turns into a few packed XORs and ORs.
     fn eq(a: &[f64], b: &[f64]) -> bool {
-        a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+        a.iter()
+            .zip(b)
+            .fold(0, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+            == 0
     }
     // Destructured, so that a new field cannot be left out of the comparison.
     let Inputs {

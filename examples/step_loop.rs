@@ -1,0 +1,68 @@
+//! A loop of RK4 steps of the corrected Acutus, for profilers: the same vehicle, state and
+//! inputs as the `step/acutus_*` benches (`benches/step.rs`), without the bench harness, so
+//! that an instruction count covers the steps and little else.
+//!
+//! ```text
+//! cargo build --release --example step_loop
+//! target/release/examples/step_loop water 300000          # ns per step, wall clock
+//! valgrind --tool=callgrind target/release/examples/step_loop water 20000
+//! ```
+//!
+//! Arguments: `water` or `air`, the number of steps, and `fresh` to prepare the inputs at every
+//! step (`Vehicle::step_held`) instead of keeping them in a `Stepper` (the runner's path).
+//! Subtract a run of 0 steps (loading the vehicle) from an instruction count.
+
+use acutus::integrator::Method;
+use acutus::vehicle::{Inputs, Medium, Stepper};
+use std::hint::black_box;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let medium = args.first().map_or("water", String::as_str);
+    let steps: u64 = match args.get(1) {
+        Some(n) => n.parse()?,
+        None => 300_000,
+    };
+    let fresh = args.get(2).is_some_and(|a| a == "fresh");
+    let path = acutus::fixtures::crate_dir().join("data/vehicles/acutus/vehicle.toml");
+    let vehicle = acutus::config::load_vehicle(&path)?;
+    let rk4 = Method::Rk4.tableau();
+    let mut x = acutus::fixtures::cylinder_in_motion();
+    x[7] = 2.0;
+    let mut u = Inputs::default();
+    let h = match medium {
+        "water" => {
+            u.surfaces_rad[..3].copy_from_slice(&[0.2, -0.05, -0.05]);
+            u.thrusters_v[0] = 12.0;
+            0.01
+        }
+        "air" => {
+            u.medium = Medium::Air;
+            u.rotors_on = true;
+            u.rotors_rad_s[..4].copy_from_slice(&[540.0, 560.0, 550.0, 545.0]);
+            0.004
+        }
+        other => return Err(format!("the medium must be water or air, got {other}").into()),
+    };
+    let mut stepper = Stepper::new(&vehicle);
+    // Every step starts from the same state, as in the benches: the cost of one step from it.
+    let mut sum = 0.0;
+    let start = std::time::Instant::now();
+    for _ in 0..steps {
+        let next = if fresh {
+            vehicle.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u))
+        } else {
+            stepper.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u))
+        };
+        sum += next[0];
+    }
+    let elapsed = start.elapsed();
+    println!(
+        "{medium}, {}: {:.1} ns per step over {steps} steps (checksum {sum})",
+        if fresh { "fresh inputs" } else { "stepper" },
+        elapsed.as_nanos() as f64 / steps.max(1) as f64
+    );
+    x[0] = sum;
+    black_box(x);
+    Ok(())
+}
