@@ -65,6 +65,9 @@
 //! // ... inputs held over a step take the cheaper `step_held`, with the same result.
 //! let held = vehicle.step_held(&rk4, 1.0, 0.01, &x, &Inputs::default());
 //! assert_eq!(held, vehicle.step(&rk4, 1.0, 0.01, &x, |_, _| Inputs::default()));
+//! // A loop of steps keeps one `Stepper`, which prepares held inputs only when they change.
+//! let mut stepper = acutus::vehicle::Stepper::new(&vehicle);
+//! assert_eq!(stepper.step_held(&rk4, 1.0, 0.01, &x, &Inputs::default()), held);
 //! assert!(x[2] < 10.0); // z decreased: it moved up
 //! ```
 
