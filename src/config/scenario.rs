@@ -419,6 +419,25 @@ impl ScenarioConfig {
                 self.dt_s,
             ));
         }
+        // Step times t_k = t0 + k·h are doubles: far from zero their spacing grows until steps
+        // are uneven, or t_{k+1} = t_k and the clock stops. Within 0.1 % of h is kept (any
+        // Unix timestamp at dt >= 1 ms passes).
+        let resolution = (self.start_time_s.abs() + self.duration_s) * f64::EPSILON;
+        if resolution > 1e-3 * self.dt_s {
+            return Err(src.invalid(
+                "start_time_s",
+                format!(
+                    "such that the clock resolves dt_s to 0.1 %: (|start_time_s| + duration_s) \
+                     x 2^-52 = {resolution:.3e} s <= 0.001 x dt_s = {:.3e} s",
+                    1e-3 * self.dt_s
+                ),
+                if self.start_time_s.abs() < 1e16 {
+                    self.start_time_s.to_string()
+                } else {
+                    format!("{:e}", self.start_time_s)
+                },
+            ));
+        }
         if self.output.decimation == 0 {
             return Err(src.invalid("output.decimation", ">= 1", 0));
         }
