@@ -892,10 +892,11 @@ impl<'v> Stepper<'v> {
 
 /// Whether two inputs are the same bit for bit (so that what was prepared from one is what the
 /// other would give: `==` takes 0.0 for −0.0 and never NaN for NaN).
-#[inline]
+#[inline(always)]
 fn same_bits(a: &Inputs, b: &Inputs) -> bool {
     // The differing bits of every pair ORed together, without an early exit: a loop the
     // compiler turns into a few packed XORs and ORs.
+    #[inline(always)]
     fn eq(a: &[f64], b: &[f64]) -> bool {
         a.iter()
             .zip(b)
