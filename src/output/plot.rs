@@ -842,7 +842,8 @@ fn flight(case: &Case, out: &mut Vec<Figure>) -> Result<(), OutputError> {
 }
 
 /// The final altitude reference of each flight phase of a transition, over the phase's time
-/// span, from the metrics (the CSV of a transition has no setpoint columns).
+/// span, from the metrics: one level per phase (the CSV's `altitude_ref_m` holds the
+/// reference row by row, NaN outside the flight phases).
 fn final_altitude_references(case: &Case, t_end: f64) -> Vec<(String, f64, (f64, f64))> {
     let events = case.metrics.get("events").and_then(Value::as_array);
     let time_of = |what: &str| {

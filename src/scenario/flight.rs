@@ -12,6 +12,15 @@ use serde_json::{Value, json};
 /// The loops whose responses are analysed, in setpoint order.
 pub const LOOPS: [&str; 4] = ["altitude", "roll", "pitch", "yaw"];
 
+/// The CSV columns of the setpoints, in setpoint order: altitude in m (positive up), the
+/// angles in degrees.
+pub(crate) const SETPOINT_COLUMNS: [&str; 4] = [
+    "altitude_ref_m",
+    "roll_ref_deg",
+    "pitch_ref_deg",
+    "yaw_ref_deg",
+];
+
 /// The most samples a flight keeps for its metrics when the number it will take is not known
 /// in advance (a `transition`'s flight phase, which ends at an event): 65 536 samples of 72
 /// bytes, 4.7 MB. A longer phase is thinned to every 2nd, 4th, … sample.
@@ -287,15 +296,7 @@ impl Driver for Flight {
     }
 
     fn extra_columns(&self) -> Vec<String> {
-        [
-            "altitude_ref_m",
-            "roll_ref_deg",
-            "pitch_ref_deg",
-            "yaw_ref_deg",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect()
+        SETPOINT_COLUMNS.map(String::from).to_vec()
     }
 
     fn extras(&self, t: f64, _x: &StateVector, _inputs: &Inputs, out: &mut [f64]) {

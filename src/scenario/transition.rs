@@ -372,12 +372,20 @@ impl Driver for Transition {
         Flow::Continue
     }
 
+    /// `phase`, `arms`, then a flight's setpoint columns (`altitude_ref_m`, `roll_ref_deg`,
+    /// `pitch_ref_deg`, `yaw_ref_deg`), NaN outside the flight phases.
     fn extra_columns(&self) -> Vec<String> {
-        vec!["phase".into(), "arms".into()]
+        let mut columns = vec!["phase".to_string(), "arms".to_string()];
+        columns.extend(crate::scenario::flight::SETPOINT_COLUMNS.map(String::from));
+        columns
     }
 
-    fn extras(&self, _t: f64, _x: &StateVector, _inputs: &Inputs, out: &mut [f64]) {
+    fn extras(&self, t: f64, x: &StateVector, inputs: &Inputs, out: &mut [f64]) {
         out[0] = self.current as f64;
         out[1] = self.arms.code();
+        match &self.phase().kind {
+            PhaseKind::Flight(f) => f.extras(t, x, inputs, &mut out[2..]),
+            _ => out[2..].fill(f64::NAN),
+        }
     }
 }

@@ -173,7 +173,7 @@ fn a_vehicle_floating_at_the_surface_ends_cleanly() {
 }
 
 #[test]
-fn shipped_transitions_write_zeta_phase_and_arms_columns() {
+fn shipped_transitions_write_zeta_phase_arms_and_setpoint_columns() {
     let sc = Scenario::load(&data("scenarios/water-to-air.toml"), &Overrides::default()).unwrap();
     let dir = tempfile::tempdir().unwrap();
     sc.run(dir.path()).unwrap();
@@ -200,8 +200,17 @@ fn shipped_transitions_write_zeta_phase_and_arms_columns() {
     assert!(rows.iter().any(|r| r[phase] == 1.0 && r[arms] == 1.0));
     let climb: Vec<&Vec<f64>> = rows.iter().filter(|r| r[phase] == 2.0).collect();
     assert!(!climb.is_empty() && climb.iter().all(|r| r[zeta] == 1.0 && r[arms] == 2.0));
-    // It climbs to its 5 m setpoint.
+    // It climbs to its 5 m setpoint, which the setpoint columns show in the flight phase
+    // only (NaN before).
     assert!((climb.last().unwrap()[z] + 5.0).abs() < 0.01);
+    let (h_ref, yaw_ref) = (col("altitude_ref_m"), col("yaw_ref_deg"));
+    assert!(climb.iter().all(|r| r[h_ref] == 5.0 && r[yaw_ref] == 0.0));
+    assert!(
+        rows.iter()
+            .filter(|r| r[phase] != 2.0)
+            .all(|r| r[h_ref].is_nan() && r[yaw_ref].is_nan())
+    );
+    assert_eq!(header.last(), Some(&"yaw_ref_deg"));
     // And the air-to-water run reaches the water and dives.
     let sc = Scenario::load(&data("scenarios/air-to-water.toml"), &Overrides::default()).unwrap();
     let r = sc.simulate_all().remove(0).unwrap();
