@@ -151,11 +151,16 @@ fn a_ten_million_step_run_stays_under_30_mb_and_does_not_grow_with_its_length() 
     assert_bounded("cylinder", [short, long], [peaks[0], peaks[1]]);
 }
 
-#[test]
-fn a_long_turning_circle_keeps_a_bounded_track() {
-    // The shipped sweep's 35° case of the corrected Acutus (a turn every 137 s), 10⁵ and 10⁶
-    // steps (10⁴ and 10⁵ unoptimised): every step is recorded for the turning metrics, so a
-    // track kept whole would take 72 MB at 10⁶ steps.
+/// Runs the shipped scenario `name` (whose step is `dt_s`) for 10⁵ and 10⁶ steps (10⁴ and
+/// 10⁵ unoptimised) with `decimation = 10000` and the `extra` line replacements, hands each
+/// run's step count and summary to `check`, and asserts that the peaks are bounded.
+fn long_shipped_runs(
+    what: &str,
+    name: &str,
+    dt_s: f64,
+    extra: &[(&str, String)],
+    check: impl Fn(u64, &serde_json::Value),
+) {
     let long: u64 = if cfg!(debug_assertions) {
         100_000
     } else {
@@ -164,105 +169,79 @@ fn a_long_turning_circle_keeps_a_bounded_track() {
     let dir = tempfile::tempdir().unwrap();
     let mut peaks = Vec::new();
     for steps in [long / 10, long] {
-        let text = shipped_with(
-            "turning-circle.toml",
-            &[
-                (
-                    "duration_s = ",
-                    format!("duration_s = {:?}", steps as f64 * 0.01),
-                ),
-                ("decimation = ", "decimation = 10000".into()),
-                ("rudder_deg = ", "rudder_deg = [35.0]".into()),
-            ],
-        );
-        assert!(text.contains("dt_s = 0.01\n"));
-        let scenario = dir.path().join(format!("tc-{steps}.toml"));
+        let mut replacements = vec![
+            (
+                "duration_s = ",
+                format!("duration_s = {:?}", steps as f64 * dt_s),
+            ),
+            ("decimation = ", "decimation = 10000".to_string()),
+        ];
+        replacements.extend(extra.iter().cloned());
+        let text = shipped_with(name, &replacements);
+        assert!(text.contains(&format!("dt_s = {dt_s:?}\n")), "{name}: dt_s");
+        let stem = format!("{}-{steps}", name.trim_end_matches(".toml"));
+        let scenario = dir.path().join(format!("{stem}.toml"));
         std::fs::write(&scenario, text).unwrap();
-        let out = dir.path().join(format!("tc-{steps}"));
+        let out = dir.path().join(&stem);
         let peak = peak_rss_bytes(&scenario, &out);
-        let m = &summary(&out)["cases"][0]["metrics"];
-        assert_eq!(m["steps"], steps);
-        assert!(m["steady_turning_diameter_m"].is_number(), "{m}");
+        check(steps, &summary(&out));
         peaks.push(peak);
     }
-    assert_bounded("turning circle", [long / 10, long], [peaks[0], peaks[1]]);
+    assert_bounded(what, [long / 10, long], [peaks[0], peaks[1]]);
+}
+
+#[test]
+fn a_long_turning_circle_keeps_a_bounded_track() {
+    // The shipped sweep's 35° case of the corrected Acutus (a turn every 137 s): every step
+    // is recorded for the turning metrics, so a track kept whole would take 72 MB at 10⁶
+    // steps.
+    let rudder = [("rudder_deg = ", "rudder_deg = [35.0]".to_string())];
+    long_shipped_runs(
+        "turning circle",
+        "turning-circle.toml",
+        0.01,
+        &rudder,
+        |steps, s| {
+            let m = &s["cases"][0]["metrics"];
+            assert_eq!(m["steps"], steps);
+            assert!(m["steady_turning_diameter_m"].is_number(), "{m}");
+        },
+    );
 }
 
 #[test]
 fn a_long_hover_keeps_running_metrics() {
-    // The shipped hover (2 ms steps), 10⁵ and 10⁶ steps (10⁴ and 10⁵ unoptimised): its four
-    // loops' step-response metrics were once kept as one 72-byte sample per step, 72 MB at 10⁶.
-    let long: u64 = if cfg!(debug_assertions) {
-        100_000
-    } else {
-        1_000_000
-    };
-    let dir = tempfile::tempdir().unwrap();
-    let mut peaks = Vec::new();
-    for steps in [long / 10, long] {
-        let text = shipped_with(
-            "hover.toml",
-            &[
-                (
-                    "duration_s = ",
-                    format!("duration_s = {:?}", steps as f64 * 0.002),
-                ),
-                ("decimation = ", "decimation = 10000".into()),
-            ],
-        );
-        assert!(text.contains("dt_s = 0.002\n"));
-        let scenario = dir.path().join(format!("hover-{steps}.toml"));
-        std::fs::write(&scenario, text).unwrap();
-        let out = dir.path().join(format!("hover-{steps}"));
-        let peak = peak_rss_bytes(&scenario, &out);
-        let m = &summary(&out)["cases"][0]["metrics"];
+    // The shipped hover (2 ms steps): its four loops' step-response metrics were once kept as
+    // one 72-byte sample per step, 72 MB at 10⁶.
+    long_shipped_runs("hover", "hover.toml", 0.002, &[], |_, s| {
+        let m = &s["cases"][0]["metrics"];
         assert_eq!(m["metrics_sample_stride"], 1, "{m}");
         // Settled long before the end: the late error of the altitude loop is tiny.
         let late = m["altitude"]["max_abs_error_late"].as_f64().unwrap();
         assert!(late < 1e-3, "{m}");
-        peaks.push(peak);
-    }
-    assert_bounded("hover", [long / 10, long], [peaks[0], peaks[1]]);
+    });
 }
 
 #[test]
 fn a_long_flight_phase_is_thinned_to_a_bounded_buffer() {
-    // The shipped water-to-air transition (4 ms steps) run long enough that its final flight
-    // phase takes about 10⁵ and 10⁶ steps (10⁴ and 10⁵ unoptimised): a flight phase ends at an
-    // event, so its samples are buffered, at most 65 536 of them.
-    let long: u64 = if cfg!(debug_assertions) {
-        100_000
-    } else {
-        1_000_000
-    };
-    let dir = tempfile::tempdir().unwrap();
-    let mut peaks = Vec::new();
-    for steps in [long / 10, long] {
-        let text = shipped_with(
-            "water-to-air.toml",
-            &[
-                (
-                    "duration_s = ",
-                    format!("duration_s = {:?}", steps as f64 * 0.004),
-                ),
-                ("decimation = ", "decimation = 10000".into()),
-            ],
-        );
-        assert!(text.contains("dt_s = 0.004\n"));
-        let scenario = dir.path().join(format!("w2a-{steps}.toml"));
-        std::fs::write(&scenario, text).unwrap();
-        let out = dir.path().join(format!("w2a-{steps}"));
-        let peak = peak_rss_bytes(&scenario, &out);
-        let m = &summary(&out)["cases"][0]["metrics"]["flight"][0]["metrics"];
-        // The phase's samples, thinned to at most 65 536: a stride of at least n / 65 536.
-        let stride = m["metrics_sample_stride"].as_u64().unwrap();
-        assert!(stride.is_power_of_two(), "{m}");
-        assert!(
-            stride * 65_536 >= steps * 9 / 10 && stride * 65_536 / 2 < steps,
-            "{m}"
-        );
-        assert!(m["altitude"]["final_reference"].is_number(), "{m}");
-        peaks.push(peak);
-    }
-    assert_bounded("flight phase", [long / 10, long], [peaks[0], peaks[1]]);
+    // The shipped water-to-air transition (4 ms steps), run long enough that its final flight
+    // phase takes about 10⁵ and 10⁶ steps: a flight phase ends at an event, so its samples are
+    // buffered, at most 65 536 of them.
+    long_shipped_runs(
+        "flight phase",
+        "water-to-air.toml",
+        0.004,
+        &[],
+        |steps, s| {
+            let m = &s["cases"][0]["metrics"]["flight"][0]["metrics"];
+            // The phase's samples, thinned to at most 65 536: a stride of at least n / 65 536.
+            let stride = m["metrics_sample_stride"].as_u64().unwrap();
+            assert!(stride.is_power_of_two(), "{m}");
+            assert!(
+                stride * 65_536 >= steps * 9 / 10 && stride * 65_536 / 2 < steps,
+                "{m}"
+            );
+            assert!(m["altitude"]["final_reference"].is_number(), "{m}");
+        },
+    );
 }

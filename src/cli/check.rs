@@ -107,22 +107,7 @@ fn describe_vehicle(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
         on_off(rb.coriolis()),
         on_off(hull.added_mass().coriolis())
     )?;
-    let (p, nu) = crate::hydro::worst_dissipation(hull.damping(), 3.0, 3.0, 7);
-    if p >= 0.0 {
-        writeln!(
-            out,
-            "  damping: dissipative on the grid |u,v,w| <= 3 m/s, |p,q,r| <= 3 rad/s (min nu'D(nu)nu = {p:.4} W)"
-        )?;
-    } else {
-        writeln!(
-            out,
-            "  damping: NOT dissipative: nu'D(nu)nu = {p:.4} W < 0 at nu = [{}]",
-            nu.iter()
-                .map(|v| format!("{v:.2}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )?;
-    }
+    dissipation("damping", hull.damping(), 3.0, 3.0, out)?;
     for s in v.surfaces() {
         let (lo, hi) = s.limits_rad();
         let (hinge_pt, arm, rot) = s.arm();
@@ -183,22 +168,7 @@ fn describe_aerial(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
             .collect::<Vec<_>>()
             .join(", ")
     )?;
-    let (p, nu) = crate::hydro::worst_dissipation(air.damping(), 10.0, 5.0, 7);
-    if p >= 0.0 {
-        writeln!(
-            out,
-            "  aerial drag: dissipative on the grid |u,v,w| <= 10 m/s, |p,q,r| <= 5 rad/s (min nu'D(nu)nu = {p:.4} W)"
-        )?;
-    } else {
-        writeln!(
-            out,
-            "  aerial drag: NOT dissipative: nu'D(nu)nu = {p:.4} W < 0 at nu = [{}]",
-            nu.iter()
-                .map(|v| format!("{v:.2}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )?;
-    }
+    dissipation("aerial drag", air.damping(), 10.0, 5.0, out)?;
     let rpm = 30.0 / std::f64::consts::PI;
     let rotors = v.rotors();
     for r in rotors {
@@ -310,6 +280,34 @@ fn describe_aerial(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
                 None => "continuous".to_string(),
             }
         )?,
+    }
+    Ok(())
+}
+
+/// Whether `damping` dissipates on the grid |u, v, w| <= `linear` m/s, |p, q, r| <= `angular`
+/// rad/s (7 points per axis), as one line named `what`.
+fn dissipation(
+    what: &str,
+    damping: &crate::hydro::Damping,
+    linear: f64,
+    angular: f64,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    let (p, nu) = crate::hydro::worst_dissipation(damping, linear, angular, 7);
+    if p >= 0.0 {
+        writeln!(
+            out,
+            "  {what}: dissipative on the grid |u,v,w| <= {linear} m/s, |p,q,r| <= {angular} rad/s (min nu'D(nu)nu = {p:.4} W)"
+        )?;
+    } else {
+        writeln!(
+            out,
+            "  {what}: NOT dissipative: nu'D(nu)nu = {p:.4} W < 0 at nu = [{}]",
+            nu.iter()
+                .map(|v| format!("{v:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )?;
     }
     Ok(())
 }
