@@ -929,9 +929,10 @@ fn same_bits(a: &Inputs, b: &Inputs) -> bool {
 /// The inputs of one derivative with what depends on them alone worked out: the commands
 /// clamped to their ranges, each control surface's pose at its deflection
 /// ([`ControlSurface::pose`]) and the wrench of each thruster without a lag. Built once per
-/// step by [`Vehicle::step_held`] and once per stage by [`Vehicle::step`] (which reuses the
-/// previous stage's surface poses while a deflection stays the same). Values are those the
-/// derivative would compute from the raw inputs, bit for bit.
+/// step by [`Vehicle::step_held`], once per change of the held inputs by a [`Stepper`], and
+/// once per stage by the per-stage paths (which reuse the surface poses while a deflection
+/// stays the same). Values are those the derivative would compute from the raw inputs, bit
+/// for bit.
 #[derive(Debug, Clone, Copy)]
 struct Prepared {
     medium: Medium,
