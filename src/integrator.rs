@@ -125,8 +125,10 @@ impl ButcherTableau {
     }
 
     /// [`ButcherTableau::step`] with the derivative written in place: `f(t, x, k)` stores
-    /// ẋ(t, x) in `k`, a stage slot that holds zeros when `f` is called (the derivative need not
-    /// be returned and copied: 41 doubles for the vehicle's state). Same arithmetic, same calls.
+    /// ẋ(t, x) in `k` (the derivative need not be returned and copied: 41 doubles for the
+    /// vehicle's state). `k` holds zeros at the step's first call and may hold an earlier
+    /// stage's derivative at later ones, so `f` must write every component it does not know to
+    /// be zero at every call. Same arithmetic, same calls.
     #[inline]
     pub(crate) fn step_into<const N: usize, F>(
         &self,
@@ -158,12 +160,33 @@ impl ButcherTableau {
         h: f64,
         x: &SVector<f64, N>,
         n: usize,
-        mut f: F,
+        f: F,
     ) -> SVector<f64, N>
     where
         F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
     {
         let n = n.min(N);
+        if self.is_chain() {
+            self.step_chain(t, h, x, n, f)
+        } else {
+            self.step_general(t, h, x, n, f)
+        }
+    }
+
+    /// [`ButcherTableau::step_prefix`] for any tableau: one stage slot per stage. Kept out of
+    /// line: no shipped method takes it.
+    #[inline(never)]
+    fn step_general<const N: usize, F>(
+        &self,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        n: usize,
+        mut f: F,
+    ) -> SVector<f64, N>
+    where
+        F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
+    {
         let x0 = &x.as_slice()[..n];
         let mut k = [SVector::<f64, N>::zeros(); MAX_STAGES];
         let mut xi = *x;
@@ -189,6 +212,52 @@ impl ButcherTableau {
             terms[i] = (h * self.b[i], &ki.as_slice()[..n]);
         }
         combine(&mut out.as_mut_slice()[..n], x0, &terms[..self.stages]);
+        out
+    }
+
+    /// Whether each stage uses the one before it only (a_ij = 0 for j < i - 1): true of every
+    /// shipped method.
+    #[inline]
+    fn is_chain(&self) -> bool {
+        (0..self.stages).all(|i| (0..i.saturating_sub(1)).all(|j| self.a[i][j] == 0.0))
+    }
+
+    /// [`ButcherTableau::step_prefix`] for a chain tableau ([`ButcherTableau::is_chain`]), with
+    /// one stage slot instead of one per stage: stage i + 1 needs k_i alone, and the solution
+    /// is summed as the stages come, `((x + c_0 k_0) + c_1 k_1) + …` with c_i = h b_i, the
+    /// order of the one-pass sum. Bit for bit the general path's result.
+    #[inline(always)]
+    fn step_chain<const N: usize, F>(
+        &self,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        n: usize,
+        mut f: F,
+    ) -> SVector<f64, N>
+    where
+        F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
+    {
+        let x0 = &x.as_slice()[..n];
+        let mut k = SVector::<f64, N>::zeros();
+        let mut xi = *x;
+        let mut out = *x;
+        for i in 0..self.stages {
+            if i > 0 {
+                let a = self.a[i][i - 1];
+                let terms = [(h * a, &k.as_slice()[..n])];
+                // A zero coefficient is left out, as in the general path (0 · k is not 0 for
+                // an infinite k, and -0 + 0 is +0).
+                let len = usize::from(a != 0.0);
+                combine(&mut xi.as_mut_slice()[..n], x0, &terms[..len]);
+            }
+            f(t + self.c[i] * h, &xi, &mut k);
+            let c = h * self.b[i];
+            let (acc, k) = (&mut out.as_mut_slice()[..n], &k.as_slice()[..n]);
+            for m in 0..n {
+                acc[m] += c * k[m];
+            }
+        }
         out
     }
 
@@ -239,7 +308,8 @@ fn combine(y: &mut [f64], x: &[f64], terms: &[(f64, &[f64])]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector2;
+    use nalgebra::{Vector2, Vector3};
+    use proptest::prelude::*;
 
     #[test]
     fn tableaux_are_consistent() {
@@ -259,6 +329,87 @@ mod tests {
             });
             assert_eq!(n, calls, "{m}");
         }
+    }
+
+    /// A nonlinear, coupled test system (a damped pendulum with a driven third state), in the
+    /// in-place form; it writes every component, as `step_into` requires.
+    fn pendulum(t: f64, x: &Vector3<f64>, k: &mut Vector3<f64>) {
+        k[0] = x[1];
+        k[1] = -x[0].sin() - 0.3 * x[1] * x[1].abs();
+        k[2] = (t * x[0]).cos() - x[2];
+    }
+
+    #[test]
+    fn every_shipped_method_is_a_chain() {
+        for m in Method::ALL {
+            assert!(m.tableau().is_chain(), "{m}");
+        }
+        // Kutta's third-order method uses k_0 in its last stage: not a chain.
+        let mut kutta3 = Method::Bs3.tableau();
+        kutta3.a[2][..2].copy_from_slice(&[-1.0, 2.0]);
+        assert!(!kutta3.is_chain());
+    }
+
+    proptest! {
+        #[test]
+        fn the_chain_step_is_the_general_step_to_the_bit(
+            x in prop::array::uniform3(-3.0f64..3.0),
+            t in -10.0f64..10.0,
+            h in 1e-4f64..0.5,
+            n in 0usize..4,
+            a in prop::array::uniform3(-2.0f64..2.0),
+            zero_a in any::<bool>(),
+        ) {
+            // The one-slot path must give what one slot per stage gives, for each shipped
+            // method, for random chain coefficients (a zero subdiagonal entry too) and for a
+            // prefix of the state.
+            let x = Vector3::from(x);
+            let mut random = Method::Rk4.tableau();
+            for (i, ai) in a.iter().enumerate() {
+                random.a[i + 1][i] = if zero_a && i == 1 { 0.0 } else { *ai };
+            }
+            for tab in Method::ALL.map(Method::tableau).into_iter().chain([random]) {
+                let chain = tab.step_chain(t, h, &x, n.min(3), pendulum);
+                let general = tab.step_general(t, h, &x, n.min(3), pendulum);
+                prop_assert_eq!(chain.map(f64::to_bits), general.map(f64::to_bits), "{}", tab.name);
+            }
+        }
+    }
+
+    #[test]
+    fn a_tableau_that_is_not_a_chain_keeps_its_order() {
+        // Kutta's third-order method (a_20 = -1, a_21 = 2) goes through the general path:
+        // halving h must divide its error on the pendulum by about 2³.
+        let kutta3 = ButcherTableau {
+            name: "Kutta 3",
+            stages: 3,
+            order: 3,
+            a: [
+                [0.0; MAX_STAGES],
+                [0.5, 0.0, 0.0, 0.0],
+                [-1.0, 2.0, 0.0, 0.0],
+                [0.0; MAX_STAGES],
+            ],
+            b: [1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0, 0.0],
+            c: [0.0, 0.5, 1.0, 0.0],
+        };
+        assert!(kutta3.is_consistent());
+        let run = |tab: &ButcherTableau, steps: usize| {
+            let h = 2.0 / steps as f64;
+            let mut x = Vector3::new(1.0, 0.0, 0.5);
+            for i in 0..steps {
+                x = tab.step_into(i as f64 * h, h, &x, pendulum);
+            }
+            x
+        };
+        let fine = run(&Method::Rk4.tableau(), 4096);
+        let e1 = (run(&kutta3, 64) - fine).norm();
+        let e2 = (run(&kutta3, 128) - fine).norm();
+        let ratio = e1 / e2;
+        assert!(
+            (6.5..9.5).contains(&ratio),
+            "error ratio {ratio} (e1 {e1}, e2 {e2})"
+        );
     }
 
     #[test]

@@ -550,7 +550,8 @@ impl Vehicle {
     }
 
     /// [`Vehicle::derivative`] with prepared inputs, written into `dx`, which must hold zeros
-    /// on entry (the slots of absent actuator lags stay zero).
+    /// in the slots of absent actuator lags (never written) and may hold anything elsewhere
+    /// (an earlier stage's derivative: every other slot is written at every call).
     #[inline]
     fn derivative_into(&self, x: &StateVector, p: &Prepared, dx: &mut StateVector) {
         let q = quaternion_of(x);
@@ -558,10 +559,6 @@ impl Vehicle {
         let nu = nu_of(x);
         let (v_b, omega_b) = split(&nu);
         let mut tau = external_wrench(&r_nb, &p.wrench_b, &p.wrench_n);
-        debug_assert!(
-            dx.iter().all(|&v| v == 0.0),
-            "derivative_into needs a zeroed dx"
-        );
         match p.medium {
             Medium::Water => {
                 let rho = self.environment.water_density_kg_m3;
@@ -594,6 +591,8 @@ impl Vehicle {
         dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
             .copy_from_slice(&p.control_dot);
         if p.frozen {
+            // Written, not left: `dx` may hold an earlier stage's derivative.
+            dx.fixed_rows_mut::<IDX_AUX>(IDX_POS).fill(0.0);
             return;
         }
         let nu_dot = if p.medium == Medium::Blend {
@@ -1127,10 +1126,12 @@ mod tests {
             same_in_every_stage in any::<bool>(),
             medium in 0usize..3,
             lagged in prop::array::uniform4(0.0f64..600.0),
+            frozen in prop::array::uniform4(any::<bool>()),
         ) {
-            // Vehicle::step keeps sin δ, cos δ over the stages and writes each stage in place:
-            // neither may change a bit of the result, whether the deflections stay the same
-            // from stage to stage or not, in either medium or partly immersed.
+            // Vehicle::step keeps sin δ, cos δ over the stages and writes each stage in place,
+            // over the stage before: neither may change a bit of the result, whether the
+            // deflections stay the same from stage to stage or not, in either medium or partly
+            // immersed, with the body frozen at some stages and not at others.
             let v = acutus();
             let mut x = StateVector::from_fn(|i, _| if i < 13 { state[i] } else { 0.0 });
             x[2] += if medium == 2 { 0.0 } else { 2.0 };
@@ -1152,6 +1153,7 @@ mod tests {
                 let mut u = base;
                 let d = deflections[if same_in_every_stage { 0 } else { stage % 4 }];
                 u.surfaces_rad[..3].copy_from_slice(&d);
+                u.frozen = frozen[stage % 4];
                 stage += 1;
                 u
             };
@@ -1162,6 +1164,7 @@ mod tests {
                 let mut u = base;
                 let d = deflections[if same_in_every_stage { 0 } else { stage % 4 }];
                 u.surfaces_rad[..3].copy_from_slice(&d);
+                u.frozen = frozen[stage % 4];
                 stage += 1;
                 v.derivative(xs, &u)
             });
@@ -1213,7 +1216,11 @@ mod tests {
                 let tab = m.tableau();
                 let held = v.step_held(&tab, 0.0, 0.01, &x, &u);
                 let general = v.step(&tab, 0.0, 0.01, &x, |_, _| u);
+                // The tableau's own step, with a fresh derivative at every stage.
+                let mut reference = tab.step(0.0, 0.01, &x, |_, xs| v.derivative(xs, &u));
+                normalize_quaternion(&mut reference);
                 prop_assert_eq!(held, general);
+                prop_assert_eq!(general, reference);
             }
         }
 
