@@ -18,6 +18,9 @@ pub struct Restoring {
     buoyancy_n: f64,
     r_g_m: Vector3<f64>,
     r_b_m: Vector3<f64>,
+    // -(W - B), N, and W r_g - B r_b, N·m: what g(η) multiplies d by, worked out once.
+    neg_net_n: f64,
+    arm_n_m: Vector3<f64>,
 }
 
 impl Restoring {
@@ -28,6 +31,8 @@ impl Restoring {
             buoyancy_n,
             r_g_m,
             r_b_m,
+            neg_net_n: -(weight_n - buoyancy_n),
+            arm_n_m: weight_n * r_g_m - buoyancy_n * r_b_m,
         }
     }
 
@@ -53,19 +58,15 @@ impl Restoring {
 
     /// The same term with buoyancy removed (a body in air).
     pub fn without_buoyancy(&self) -> Self {
-        Self {
-            buoyancy_n: 0.0,
-            ..self.clone()
-        }
+        Self::new(self.weight_n, 0.0, self.r_g_m, self.r_b_m)
     }
 
     /// g(η) from the rotation matrix R_nb.
     #[inline]
     pub fn g(&self, r_nb: &Matrix3<f64>) -> Vector6<f64> {
         let d = crate::math::down_in_body(r_nb);
-        let f = -(self.weight_n - self.buoyancy_n) * d;
-        let c = self.weight_n * self.r_g_m - self.buoyancy_n * self.r_b_m;
-        let m = -c.cross(&d);
+        let f = self.neg_net_n * d;
+        let m = -self.arm_n_m.cross(&d);
         Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
     }
 
