@@ -46,6 +46,10 @@ pub struct Rotor {
     // 1 / T_m (0 without a lag), for the lag's derivative.
     inv_time_constant: f64,
     inertia_kg_m2: f64,
+    // For a quadratic rotor, the wrench per ω²: [k_T â ; k_T r × â - spin k_Q â].
+    wrench_per_speed2: Option<Vector6<f64>>,
+    // h per ω: J_r spin â, N·m·s².
+    momentum_per_speed: Vector3<f64>,
 }
 
 impl Rotor {
@@ -61,12 +65,22 @@ impl Rotor {
         time_constant_s: f64,
         inertia_kg_m2: f64,
     ) -> Self {
+        let a = axis.into_inner();
+        let wrench_per_speed2 = match &curve {
+            RotorCurve::Quadratic { k_t, k_q } => {
+                let (f, m) = (*k_t * a, *k_t * r_m.cross(&a) - spin * *k_q * a);
+                Some(Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z))
+            }
+            RotorCurve::Tables { .. } => None,
+        };
         Self {
             name: name.into(),
             r_m,
             axis,
             spin,
             curve,
+            wrench_per_speed2,
+            momentum_per_speed: inertia_kg_m2 * spin * a,
             min_speed_rad_s,
             max_speed_rad_s,
             time_constant_s,
@@ -163,9 +177,15 @@ impl Rotor {
     }
 
     /// The rotor's wrench about o_b in {b} at speed ω (gyroscopic torque excluded: it depends on
-    /// all rotors and the body rate, see [`Rotor::angular_momentum`]).
+    /// all rotors and the body rate, see [`Rotor::angular_momentum`]). For a quadratic rotor,
+    /// ω² [k_T â ; k_T r × â - spin k_Q â] with the bracket worked out when the rotor is built.
     #[inline]
     pub fn wrench(&self, omega: f64) -> Vector6<f64> {
+        // Quadratic: ω² times the wrench per ω², worked out once (the same products, in
+        // another order: equal to rounding).
+        if let Some(w) = &self.wrench_per_speed2 {
+            return (omega * omega) * w;
+        }
         let (t, q) = self.thrust_torque(omega);
         let a = self.axis.into_inner();
         let f = t * a;
@@ -173,10 +193,10 @@ impl Rotor {
         Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
     }
 
-    /// Angular momentum of the spinning rotor in {b}, h = J_r·spin·ω·â, N·m·s.
+    /// Angular momentum of the spinning rotor in {b}, h = J_r·spin·ω·â = ω (J_r spin â), N·m·s.
     #[inline]
     pub fn angular_momentum(&self, omega: f64) -> Vector3<f64> {
-        self.inertia_kg_m2 * self.spin * omega * self.axis.into_inner()
+        omega * self.momentum_per_speed
     }
 }
 
@@ -184,6 +204,7 @@ impl Rotor {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use proptest::prelude::*;
 
     fn rotor(x: f64, y: f64, spin: f64) -> Rotor {
         Rotor::new(
@@ -220,5 +241,42 @@ mod tests {
         let q = 1.3e-6 * 160_000.0;
         assert_relative_eq!(rotor(0.0, 0.0, 1.0).wrench(400.0)[5], q, epsilon = 1e-15);
         assert_relative_eq!(rotor(0.0, 0.0, -1.0).wrench(400.0)[5], -q, epsilon = 1e-15);
+    }
+
+    proptest! {
+        #[test]
+        fn a_quadratic_rotor_gives_the_defining_wrench_and_momentum(
+            r in prop::array::uniform3(-0.5f64..0.5),
+            axis in prop::array::uniform3(-1.0f64..1.0),
+            spin in prop::bool::ANY.prop_map(|s| if s { 1.0 } else { -1.0 }),
+            omega in 0.0f64..1200.0,
+        ) {
+            // The wrench is ω² times a bracket worked out when the rotor is built: it must be
+            // F = T â, τ = r × F - spin Q â, h = J_r spin ω â as written, to rounding.
+            let a = Vector3::from(axis);
+            prop_assume!(a.norm() > 0.1);
+            let (k_t, k_q, j_r) = (6.4e-5, 1.3e-6, 4e-4);
+            let rotor = Rotor::new(
+                "r",
+                Vector3::from(r),
+                Unit::new_normalize(a),
+                spin,
+                RotorCurve::Quadratic { k_t, k_q },
+                (0.0, 1200.0),
+                0.0,
+                j_r,
+            );
+            let a = a.normalize();
+            let f = k_t * omega * omega * a;
+            let m = Vector3::from(r).cross(&f) - spin * k_q * omega * omega * a;
+            let w = rotor.wrench(omega);
+            let scale = 1e-14 * (1.0 + k_t * omega * omega);
+            for i in 0..3 {
+                prop_assert!((w[i] - f[i]).abs() <= scale, "F_{i}: {} vs {}", w[i], f[i]);
+                prop_assert!((w[i + 3] - m[i]).abs() <= scale, "tau_{i}: {} vs {}", w[i + 3], m[i]);
+            }
+            let h = rotor.angular_momentum(omega);
+            prop_assert!((h - j_r * spin * omega * a).norm() <= 1e-15 * (1.0 + j_r * omega));
+        }
     }
 }
