@@ -215,11 +215,12 @@ impl ButcherTableau {
         out
     }
 
-    /// Whether each stage uses the one before it only (a_ij = 0 for j < i - 1): true of every
-    /// shipped method.
+    /// Whether each stage uses the one before it only (a_ij = 0 for j < i - 1), with at least
+    /// one stage: true of every shipped method.
     #[inline]
     fn is_chain(&self) -> bool {
-        (0..self.stages).all(|i| (0..i.saturating_sub(1)).all(|j| self.a[i][j] == 0.0))
+        self.stages > 0
+            && (0..self.stages).all(|i| (0..i.saturating_sub(1)).all(|j| self.a[i][j] == 0.0))
     }
 
     /// [`ButcherTableau::step_prefix`] for a chain tableau ([`ButcherTableau::is_chain`]), with
@@ -242,21 +243,35 @@ impl ButcherTableau {
         let mut k = SVector::<f64, N>::zeros();
         let mut xi = *x;
         let mut out = *x;
-        for i in 0..self.stages {
-            if i > 0 {
-                let a = self.a[i][i - 1];
-                let terms = [(h * a, &k.as_slice()[..n])];
-                // A zero coefficient is left out, as in the general path (0 · k is not 0 for
-                // an infinite k, and -0 + 0 is +0).
-                let len = usize::from(a != 0.0);
-                combine(&mut xi.as_mut_slice()[..n], x0, &terms[..len]);
+        f(t, &xi, &mut k);
+        for i in 1..self.stages {
+            // One pass over k_{i-1}: into the solution sum, and into stage i's state. A zero
+            // coefficient is left out of the stage, as in the general path (0 · k is not 0
+            // for an infinite k, and -0 + 0 is +0).
+            let (c, a) = (h * self.b[i - 1], self.a[i][i - 1]);
+            let (acc, y, kp) = (
+                &mut out.as_mut_slice()[..n],
+                &mut xi.as_mut_slice()[..n],
+                &k.as_slice()[..n],
+            );
+            if a != 0.0 {
+                let ha = h * a;
+                for m in 0..n {
+                    acc[m] += c * kp[m];
+                    y[m] = x0[m] + ha * kp[m];
+                }
+            } else {
+                for m in 0..n {
+                    acc[m] += c * kp[m];
+                    y[m] = x0[m];
+                }
             }
             f(t + self.c[i] * h, &xi, &mut k);
-            let c = h * self.b[i];
-            let (acc, k) = (&mut out.as_mut_slice()[..n], &k.as_slice()[..n]);
-            for m in 0..n {
-                acc[m] += c * k[m];
-            }
+        }
+        let c = h * self.b[self.stages - 1];
+        let (acc, k) = (&mut out.as_mut_slice()[..n], &k.as_slice()[..n]);
+        for m in 0..n {
+            acc[m] += c * k[m];
         }
         out
     }
