@@ -261,9 +261,9 @@ impl ButcherTableau {
                     y[m] = x0[m] + ha * kp[m];
                 }
             } else {
+                y.copy_from_slice(x0);
                 for m in 0..n {
                     acc[m] += c * kp[m];
-                    y[m] = x0[m];
                 }
             }
             f(t + self.c[i] * h, &xi, &mut k);
