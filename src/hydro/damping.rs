@@ -26,7 +26,7 @@ pub struct Damping {
     // is nonzero, below and above the diagonal, column by column. Fitted and diagonal matrices
     // are mostly zeros (4 off-diagonal entries of 30 for the corrected Acutus, none for a
     // diagonal drag).
-    diagonal: [Entry; 6],
+    diagonal: Diagonal,
     lower: Sparse,
     upper: Sparse,
 }
@@ -50,11 +50,58 @@ impl Entry {
         }
     }
 
-    /// (L_ij + Q_ij |ν_j|) ν_j with the set chosen by the sign of ν_j ≠ 0.
-    #[inline]
+    /// (L_ij + Q_ij |ν_j|) ν_j with the set chosen by the sign of ν_j (the negative set for
+    /// ν_j < 0 and NaN).
+    #[inline(always)]
     fn term(&self, nu_j: f64) -> f64 {
-        let (l, q) = if nu_j >= 0.0 { self.pos } else { self.neg };
+        let pos = nu_j >= 0.0;
+        let l = if pos { self.pos.0 } else { self.neg.0 };
+        let q = if pos { self.pos.1 } else { self.neg.1 };
         (l + q * nu_j.abs()) * nu_j
+    }
+}
+
+/// The diagonal coefficients as four arrays (L⁺, Q⁺, L⁻, Q⁻), so that the six terms are
+/// worked out side by side (packed, without branches).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Diagonal {
+    linear_pos: [f64; 6],
+    quadratic_pos: [f64; 6],
+    linear_neg: [f64; 6],
+    quadratic_neg: [f64; 6],
+}
+
+impl Diagonal {
+    fn new(m: [&Matrix6<f64>; 4]) -> Self {
+        let d = |k: usize| std::array::from_fn(|i| m[k][(i, i)]);
+        Self {
+            linear_pos: d(0),
+            quadratic_pos: d(1),
+            linear_neg: d(2),
+            quadratic_neg: d(3),
+        }
+    }
+
+    /// out_i += (L_ii + Q_ii |ν_i|) ν_i for each i, the set chosen by the sign of ν_i as in
+    /// [`Entry::term`]. A zero ν_i adds ±0, which changes no `out_i`: sums that start from
+    /// +0 are never -0 (x + (-x) rounds to +0), and x + ±0 = x for every other x.
+    #[inline(always)]
+    fn add_to(&self, out: &mut Vector6<f64>, nu: &Vector6<f64>) {
+        for i in 0..6 {
+            let n = nu[i];
+            let pos = n >= 0.0;
+            let l = if pos {
+                self.linear_pos[i]
+            } else {
+                self.linear_neg[i]
+            };
+            let q = if pos {
+                self.quadratic_pos[i]
+            } else {
+                self.quadratic_neg[i]
+            };
+            out[i] += (l + q * n.abs()) * n;
+        }
     }
 }
 
@@ -84,14 +131,12 @@ impl Sparse {
         s
     }
 
-    /// out_i += term_ij(ν_j) over the entries, in their order.
+    /// out_i += term_ij(ν_j) over the entries, in their order (a zero ν_j adds ±0, which
+    /// changes no sum: see [`Diagonal::add_to`]).
     #[inline]
     fn add_to(&self, out: &mut Vector6<f64>, nu: &Vector6<f64>) {
         for e in &self.entries[..self.len] {
-            let nj = nu[e.j];
-            if nj != 0.0 {
-                out[e.i] += e.term(nj);
-            }
+            out[e.i] += e.term(nu[e.j]);
         }
     }
 }
@@ -115,7 +160,7 @@ impl Damping {
             quadratic_pos,
             linear_neg,
             quadratic_neg,
-            diagonal: std::array::from_fn(|i| Entry::at(i, i, m)),
+            diagonal: Diagonal::new(m),
             lower: Sparse::new(m, false),
             upper: Sparse::new(m, true),
         }
@@ -166,11 +211,7 @@ impl Damping {
     pub fn wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
         let mut out = Vector6::zeros();
         self.lower.add_to(&mut out, nu);
-        for (i, e) in self.diagonal.iter().enumerate() {
-            if nu[i] != 0.0 {
-                out[i] += e.term(nu[i]);
-            }
-        }
+        self.diagonal.add_to(&mut out, nu);
         self.upper.add_to(&mut out, nu);
         out
     }
