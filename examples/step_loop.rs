@@ -54,7 +54,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         } else {
             stepper.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u))
         };
-        sum += next[0];
+        // The whole state goes through black_box, as criterion's output does: no part of the
+        // step may be left out for being unused.
+        sum += black_box(&next)[0];
     }
     let elapsed = start.elapsed();
     println!(
