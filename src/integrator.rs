@@ -165,11 +165,31 @@ impl ButcherTableau {
     where
         F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
     {
+        let mut out = *x;
+        self.step_prefix_into(t, h, x, n, f, &mut out);
+        out
+    }
+
+    /// [`ButcherTableau::step_prefix`] written into `out`, which must hold `x` on entry (its
+    /// tail is carried over as it is): the caller's own vector, so that the result is not copied
+    /// on its way out (41 doubles for the vehicle's state).
+    #[inline(always)]
+    pub(crate) fn step_prefix_into<const N: usize, F>(
+        &self,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        n: usize,
+        f: F,
+        out: &mut SVector<f64, N>,
+    ) where
+        F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
+    {
         let n = n.min(N);
         if self.is_chain() {
-            self.step_chain(t, h, x, n, f)
+            self.step_chain(t, h, x, n, f, out);
         } else {
-            self.step_general(t, h, x, n, f)
+            *out = self.step_general(t, h, x, n, f);
         }
     }
 
@@ -235,14 +255,13 @@ impl ButcherTableau {
         x: &SVector<f64, N>,
         n: usize,
         mut f: F,
-    ) -> SVector<f64, N>
-    where
+        out: &mut SVector<f64, N>,
+    ) where
         F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
     {
         let x0 = &x.as_slice()[..n];
         let mut k = SVector::<f64, N>::zeros();
         let mut xi = *x;
-        let mut out = *x;
         f(t, &xi, &mut k);
         for i in 1..self.stages {
             // One pass over k_{i-1}: into the solution sum, and into stage i's state. A zero
@@ -273,7 +292,6 @@ impl ButcherTableau {
         for m in 0..n {
             acc[m] += c * k[m];
         }
-        out
     }
 
     /// Checks the consistency conditions Σ b_i = 1 and c_i = Σ_j a_ij (row-sum condition).
@@ -384,7 +402,8 @@ mod tests {
                 random.a[i + 1][i] = if zero_a && i == 1 { 0.0 } else { *ai };
             }
             for tab in Method::ALL.map(Method::tableau).into_iter().chain([random]) {
-                let chain = tab.step_chain(t, h, &x, n.min(3), pendulum);
+                let mut chain = x;
+                tab.step_chain(t, h, &x, n.min(3), pendulum, &mut chain);
                 let general = tab.step_general(t, h, &x, n.min(3), pendulum);
                 prop_assert_eq!(chain.map(f64::to_bits), general.map(f64::to_bits), "{}", tab.name);
             }

@@ -715,8 +715,15 @@ impl Vehicle {
         p: &Prepared,
         live: usize,
     ) -> StateVector {
-        let mut next =
-            tableau.step_prefix(t, h, x, live, |_, xs, dx| self.derivative_into(xs, p, dx));
+        let mut next = *x;
+        tableau.step_prefix_into(
+            t,
+            h,
+            x,
+            live,
+            |_, xs, dx| self.derivative_into(xs, p, dx),
+            &mut next,
+        );
         normalize_quaternion(&mut next);
         next
     }
@@ -837,7 +844,9 @@ impl Vehicle {
 /// one per run: scenario inputs change at breakpoints, not at every step, so most steps
 /// prepare nothing.
 ///
-/// Results are those of [`Vehicle::step_held`] and [`Vehicle::step`], bit for bit: held inputs
+/// Results are those of [`Vehicle::step_held`] and [`Vehicle::step`], bit for bit (where a
+/// state is NaN, which NaN may differ: the compiler may order an operation's operands
+/// differently in the two, and the operands pick the NaN passed on): held inputs
 /// are compared bit for bit with the previous step's, and a surface pose is reused only for a
 /// deflection with the same bits. A stepper borrows its vehicle, so it cannot be used with
 /// another.
@@ -1303,7 +1312,11 @@ mod tests {
                     } else {
                         (stepper.step(&tab, t, 0.01, &x, |_, _| u), v.step(&tab, t, 0.01, &x, |_, _| u))
                     };
-                    let bits = |s: &StateVector| s.iter().map(|e| e.to_bits()).collect::<Vec<_>>();
+                    // Bit for bit, signed zeros included; a NaN is any NaN (which NaN an operation
+                    // passes on depends on the order the compiler gives its operands).
+                    let bits = |s: &StateVector| {
+                        s.iter().map(|e| if e.is_nan() { u64::MAX } else { e.to_bits() }).collect::<Vec<_>>()
+                    };
                     prop_assert_eq!(bits(&ours), bits(&fresh));
                     if fresh.iter().all(|e| e.is_finite()) {
                         x = fresh;
