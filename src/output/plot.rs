@@ -841,9 +841,42 @@ fn flight(case: &Case, out: &mut Vec<Figure>) -> Result<(), OutputError> {
     Ok(())
 }
 
+/// The altitude reference of each flight phase of a transition over the phase's time span:
+/// the CSV's `altitude_ref_m` there (row by row, so a ramp or a step inside the phase shows),
+/// or, in a CSV written before the column existed or where the column has a gap inside the
+/// phase, the phase's final reference from the metrics as one level.
+fn altitude_references(case: &Case, t_end: f64) -> Vec<Series> {
+    let tb = &case.table;
+    let t = tb.t();
+    let column = tb.get("altitude_ref_m");
+    final_altitude_references(case, t_end)
+        .into_iter()
+        .map(|(name, r, (a, b))| {
+            // The rows of the phase with a reference: the column is NaN outside flight
+            // phases, so the rows at a boundary shared with another phase drop out.
+            let rows = column.and_then(|c| {
+                let inside: Vec<usize> = (0..t.len())
+                    .filter(|&i| t[i] >= a && t[i] <= b && c[i].is_finite())
+                    .collect();
+                let (&i0, &i1) = (inside.first()?, inside.last()?);
+                (inside.len() == i1 - i0 + 1).then_some((c, i0, i1 + 1))
+            });
+            match rows {
+                Some((c, i0, i1)) => Series::reference(
+                    format!("altitude reference ({name})"),
+                    time_series(&t[i0..i1], |i| c[i0 + i]),
+                ),
+                None => Series::reference(
+                    format!("final altitude reference ({name})"),
+                    vec![(a, r), (b, r)],
+                ),
+            }
+        })
+        .collect()
+}
+
 /// The final altitude reference of each flight phase of a transition, over the phase's time
-/// span, from the metrics: one level per phase (the CSV's `altitude_ref_m` holds the
-/// reference row by row, NaN outside the flight phases).
+/// span, from the metrics and the `start`/`end` events: one level per phase.
 fn final_altitude_references(case: &Case, t_end: f64) -> Vec<(String, f64, (f64, f64))> {
     let events = case.metrics.get("events").and_then(Value::as_array);
     let time_of = |what: &str| {
@@ -951,13 +984,7 @@ fn transition(case: &Case, out: &mut Vec<Figure>) {
         colour(0),
         time_series(t, |i| -z[i]),
     )];
-    for (name, r, span) in final_altitude_references(case, t_span.1) {
-        let (a, b) = span;
-        series.push(Series::reference(
-            format!("final altitude reference ({name})"),
-            vec![(a, r), (b, r)],
-        ));
-    }
+    series.extend(altitude_references(case, t_span.1));
     series.push(water_surface(t_span));
     let mut altitude = Panel::new(TIME, ALTITUDE, series).over(t);
     altitude.secondary = Some(Secondary {

@@ -226,10 +226,10 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
                     "water-to-air: altitude and medium",
                     "altitude −z (m, up)",
                     "medium ζ (1 air, 0 water)",
-                    "final altitude reference (climb)",
+                    "altitude reference (climb)",
                     "water surface z = 0",
                 ],
-                // altitude, its final reference, the surface, ζ
+                // altitude, its reference in the flight phase, the surface, ζ
                 series: 4,
             },
             Expect {
@@ -255,6 +255,66 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
             },
         ],
     );
+}
+
+#[test]
+fn a_transition_plot_draws_the_altitude_reference_as_the_csv_holds_it() {
+    // air-to-water ramps its altitude setpoint from 4 m to -0.5 m over the descent phase: the
+    // reference line must follow the ramp (the CSV's altitude_ref_m), not one final level.
+    let (dir, _) = run_with_plot("data/scenarios/air-to-water.toml");
+    let svg = read_svg(&dir.path().join("plots/air-to-water-altitude.svg"));
+    assert!(svg.contains("altitude reference (descent)"));
+    assert!(!svg.contains("final altitude reference"));
+    let references: Vec<_> = polylines(&svg)
+        .into_iter()
+        .filter(|(style, p)| style.contains(r##"stroke="#282828""##) && p.len() > 2)
+        .map(|(_, p)| p)
+        .collect();
+    assert_eq!(references.len(), 1, "one reference line");
+    let line = &references[0];
+    let (first, last) = (line[0], line[line.len() - 1]);
+    // Pixel y grows downwards: the reference descends by 4.5 m, a large part of the axis.
+    assert!(last.1 - first.1 > 100, "{first:?} -> {last:?}");
+    // The line spans the descent phase only (the column is NaN outside the flight phase),
+    // not the whole 40 s run: it ends well before the right edge.
+    let right = polylines(&svg)
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|q| q.0))
+        .max()
+        .unwrap();
+    assert!(last.0 < right / 2, "ends at x = {} of {right}", last.0);
+}
+
+#[test]
+fn a_transition_csv_without_the_reference_column_gets_the_final_levels() {
+    // A transition CSV written before altitude_ref_m existed still plots: each flight phase's
+    // final reference, from the summary, as one level.
+    let dir = tempfile::tempdir().unwrap();
+    assert_ok(&acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/air-to-water.toml"),
+        OsStr::new("-o"),
+        dir.path().as_os_str(),
+    ]));
+    let csv = dir.path().join("air-to-water.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let drop = header.iter().position(|c| *c == "altitude_ref_m").unwrap();
+    let without: String = text
+        .lines()
+        .map(|l| {
+            let fields: Vec<&str> = l.split(',').collect();
+            let kept: Vec<&str> = (0..fields.len())
+                .filter(|&k| k != drop)
+                .map(|k| fields[k])
+                .collect();
+            kept.join(",") + "\n"
+        })
+        .collect();
+    std::fs::write(&csv, without).unwrap();
+    assert_ok(&acutus([OsStr::new("plot"), dir.path().as_os_str()]));
+    let svg = read_svg(&dir.path().join("plots/air-to-water-altitude.svg"));
+    assert!(svg.contains("final altitude reference (descent)"));
 }
 
 #[test]
