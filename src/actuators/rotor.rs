@@ -193,18 +193,6 @@ impl Rotor {
         Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
     }
 
-    /// For a quadratic rotor, its wrench per ω², [k_T â ; k_T r × â - spin k_Q â].
-    #[inline]
-    pub(crate) fn wrench_per_speed2(&self) -> Option<&Vector6<f64>> {
-        self.wrench_per_speed2.as_ref()
-    }
-
-    /// Its angular momentum per unit speed, J_r spin â, N·m·s².
-    #[inline]
-    pub(crate) fn momentum_per_speed(&self) -> &Vector3<f64> {
-        &self.momentum_per_speed
-    }
-
     /// Angular momentum of the spinning rotor in {b}, h = J_r·spin·ω·â = ω (J_r spin â), N·m·s.
     #[inline]
     pub fn angular_momentum(&self, omega: f64) -> Vector3<f64> {

@@ -218,30 +218,6 @@ impl Medium {
 pub struct Aerial {
     hull: Hull,
     rotors: Vec<Rotor>,
-    // Some when every rotor is quadratic: their constants side by side for the derivative.
-    quadratic: Option<QuadraticRotors>,
-}
-
-/// The wrench per ω² and the momentum per ω of each quadratic rotor (zeros past the last), in
-/// plain arrays: the rotors' sum in the derivative reads them in one sweep.
-#[derive(Debug, Clone, Copy)]
-struct QuadraticRotors {
-    wrench_per_speed2: [[f64; 6]; MAX_ROTORS],
-    momentum_per_speed: [[f64; 3]; MAX_ROTORS],
-}
-
-impl QuadraticRotors {
-    fn of(rotors: &[Rotor]) -> Option<Self> {
-        let mut q = Self {
-            wrench_per_speed2: [[0.0; 6]; MAX_ROTORS],
-            momentum_per_speed: [[0.0; 3]; MAX_ROTORS],
-        };
-        for (k, r) in rotors.iter().enumerate() {
-            q.wrench_per_speed2[k] = (*r.wrench_per_speed2()?).into();
-            q.momentum_per_speed[k] = (*r.momentum_per_speed()).into();
-        }
-        Some(q)
-    }
 }
 
 impl Aerial {
@@ -250,11 +226,7 @@ impl Aerial {
     pub fn new(hull: Hull, mut rotors: Vec<Rotor>) -> Self {
         debug_assert!(rotors.len() <= MAX_ROTORS);
         rotors.truncate(MAX_ROTORS);
-        Self {
-            quadratic: QuadraticRotors::of(&rotors),
-            hull,
-            rotors,
-        }
+        Self { hull, rotors }
     }
 
     /// The hull terms in air.
@@ -542,27 +514,10 @@ impl Vehicle {
     fn rotor_wrench(&self, x: &StateVector, p: &Prepared, omega_b: &Vector3<f64>) -> Vector6<f64> {
         let mut tau = Vector6::zeros();
         let mut h = Vector3::zeros();
-        match &self.aerial.quadratic {
-            // The same products and sums as the loop below, in the same order.
-            Some(q) => {
-                for (k, r) in self.aerial.rotors.iter().enumerate() {
-                    let w = p.rotor_speed(r, k, x);
-                    let w2 = w * w;
-                    for (t, c) in tau.iter_mut().zip(&q.wrench_per_speed2[k]) {
-                        *t += w2 * c;
-                    }
-                    for (h, c) in h.iter_mut().zip(&q.momentum_per_speed[k]) {
-                        *h += w * c;
-                    }
-                }
-            }
-            None => {
-                for (k, r) in self.aerial.rotors.iter().enumerate() {
-                    let w = p.rotor_speed(r, k, x);
-                    tau += r.wrench(w);
-                    h += r.angular_momentum(w);
-                }
-            }
+        for (k, r) in self.aerial.rotors.iter().enumerate() {
+            let w = p.rotor_speed(r, k, x);
+            tau += r.wrench(w);
+            h += r.angular_momentum(w);
         }
         let g = -omega_b.cross(&h);
         tau + Vector6::new(0.0, 0.0, 0.0, g.x, g.y, g.z)
