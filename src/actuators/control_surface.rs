@@ -741,9 +741,33 @@ mod tests {
                 "{:?} vs {:?}", fast.wrench, general.wrench);
             prop_assert!((fast.alpha_rad - general.alpha_rad).abs() <= 1e-13);
             prop_assert!((fast.speed_m_s - general.speed_m_s).abs() <= 1e-13 * general.speed_m_s);
-            prop_assert!((fast.drag_n - general.drag_n).abs() <= 1e-12 * general.drag_n.abs().max(1e-9));
-            prop_assert!((fast.lift_n - general.lift_n).abs() <= 1e-12 * general.lift_n.abs().max(1e-9));
+            // Lift and drag are held to the size of the load, not each to its own size: near
+            // α = 0 the two evaluations' α differ by rounding in the small normal flow
+            // (about 1e-16 rad absolute), which is a large relative error in a lift near zero.
+            // Drag is never below C_D(0) q, so it sets the scale.
+            let load = general.drag_n.abs().max(general.lift_n.abs()).max(1e-9);
+            prop_assert!((fast.drag_n - general.drag_n).abs() <= 1e-12 * load);
+            prop_assert!((fast.lift_n - general.lift_n).abs() <= 1e-12 * load);
         }
+    }
+
+    #[test]
+    fn in_plane_evaluation_agrees_near_zero_angle_of_attack() {
+        // A flow almost along the deflected chord: α ≈ 1.8e-5 rad, where the two evaluations'
+        // lifts differ by 2.4e-12 of the lift itself but by 4e-15 of the drag.
+        let hinge_angle: f64 = 2.834383745112029;
+        let h = Vector3::new(0.0, hinge_angle.cos(), hinge_angle.sin());
+        let s = plate(SurfaceKind::Flap, 0.02, Vector3::zeros(), h, false);
+        let v = Vector3::new(-2.2394909534274494, 0.3127710402039216, -1.2080465676783712);
+        let delta = 0.4409670899694953;
+        let pose = s.pose(delta, ControlSurface::sin_cos(delta));
+        assert!(pose.plane.is_some());
+        let fast = s.loads(delta, &v, &Vector3::zeros(), 1000.0);
+        let general = s.loads_general(&pose, &v, &Vector3::zeros(), 1000.0);
+        assert!(general.alpha_rad > 1e-5 && general.alpha_rad < 3e-5);
+        assert!((fast.alpha_rad - general.alpha_rad).abs() <= 1e-15);
+        assert!((fast.lift_n - general.lift_n).abs() <= 1e-12 * general.drag_n);
+        assert!((fast.drag_n - general.drag_n).abs() <= 1e-12 * general.drag_n);
     }
 
     #[test]
