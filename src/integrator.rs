@@ -187,7 +187,43 @@ impl ButcherTableau {
     {
         let n = n.min(N);
         if self.is_chain() {
-            self.step_chain(t, h, x, n, f, out);
+            let mut scratch = ChainScratch {
+                k: SVector::zeros(),
+                xi: *x,
+            };
+            self.step_chain(t, h, x, n, f, out, &mut scratch);
+        } else {
+            *out = self.step_general(t, h, x, n, f);
+        }
+    }
+
+    /// [`ButcherTableau::step_prefix_into`] with the chain path's stage slot and stage state
+    /// kept by the caller from step to step, so that a step neither zeroes the one nor copies
+    /// `x` into the other (two 328-byte passes for the vehicle's state). The first stage reads
+    /// `x` itself; later stages write the first `n` components of `scratch.xi` and leave the
+    /// rest as earlier steps left it. So the first `n` components of `f`'s output must depend
+    /// on the first `n` of its state alone (true of a vehicle's live slots, and tested there);
+    /// then the result is that of `step_prefix_into`, bit for bit, whatever the scratch held.
+    #[inline(always)]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the step's own arguments, with the caller's output and working vectors"
+    )]
+    pub(crate) fn step_prefix_into_with<const N: usize, F>(
+        &self,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        n: usize,
+        f: F,
+        out: &mut SVector<f64, N>,
+        scratch: &mut ChainScratch<N>,
+    ) where
+        F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
+    {
+        let n = n.min(N);
+        if self.is_chain() {
+            self.step_chain(t, h, x, n, f, out, scratch);
         } else {
             *out = self.step_general(t, h, x, n, f);
         }
@@ -248,6 +284,10 @@ impl ButcherTableau {
     /// is summed as the stages come, `((x + c_0 k_0) + c_1 k_1) + …` with c_i = h b_i, the
     /// order of the one-pass sum. Bit for bit the general path's result.
     #[inline(always)]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the step's own arguments, with the caller's output and working vectors"
+    )]
     fn step_chain<const N: usize, F>(
         &self,
         t: f64,
@@ -256,13 +296,13 @@ impl ButcherTableau {
         n: usize,
         mut f: F,
         out: &mut SVector<f64, N>,
+        scratch: &mut ChainScratch<N>,
     ) where
         F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
     {
         let x0 = &x.as_slice()[..n];
-        let mut k = SVector::<f64, N>::zeros();
-        let mut xi = *x;
-        f(t, &xi, &mut k);
+        let ChainScratch { k, xi } = scratch;
+        f(t, x, k);
         for i in 1..self.stages {
             // One pass over k_{i-1}: into the solution sum, and into stage i's state. A zero
             // coefficient is left out of the stage, as in the general path (0 · k is not 0
@@ -285,7 +325,7 @@ impl ButcherTableau {
                     acc[m] += c * kp[m];
                 }
             }
-            f(t + self.c[i] * h, &xi, &mut k);
+            f(t + self.c[i] * h, xi, k);
         }
         let c = h * self.b[self.stages - 1];
         let (acc, k) = (&mut out.as_mut_slice()[..n], &k.as_slice()[..n]);
@@ -300,6 +340,26 @@ impl ButcherTableau {
         let rows = (0..self.stages)
             .all(|i| (self.a[i][..i].iter().sum::<f64>() - self.c[i]).abs() < 1e-15);
         (sb - 1.0).abs() < 1e-15 && rows
+    }
+}
+
+/// The chain path's working vectors, kept from step to step by
+/// [`ButcherTableau::step_prefix_into_with`]'s caller.
+#[derive(Debug, Clone)]
+pub(crate) struct ChainScratch<const N: usize> {
+    /// The stage slot: k_{i-1}, then k_i.
+    pub(crate) k: SVector<f64, N>,
+    /// The stage state x + h a_{i,i-1} k_{i-1} (its first n components; the rest is stale).
+    pub(crate) xi: SVector<f64, N>,
+}
+
+impl<const N: usize> ChainScratch<N> {
+    /// Zeros in both.
+    pub(crate) fn zeros() -> Self {
+        Self {
+            k: SVector::zeros(),
+            xi: SVector::zeros(),
+        }
     }
 }
 
@@ -403,9 +463,43 @@ mod tests {
             }
             for tab in Method::ALL.map(Method::tableau).into_iter().chain([random]) {
                 let mut chain = x;
-                tab.step_chain(t, h, &x, n.min(3), pendulum, &mut chain);
+                tab.step_prefix_into(t, h, &x, n.min(3), pendulum, &mut chain);
                 let general = tab.step_general(t, h, &x, n.min(3), pendulum);
                 prop_assert_eq!(chain.map(f64::to_bits), general.map(f64::to_bits), "{}", tab.name);
+            }
+        }
+
+        #[test]
+        fn a_kept_scratch_changes_nothing_for_a_system_closed_on_the_prefix(
+            x in prop::array::uniform3(-3.0f64..3.0),
+            junk in prop::array::uniform6(-1e3f64..1e3),
+            t in -10.0f64..10.0,
+            h in 1e-4f64..0.5,
+            n in 0usize..4,
+        ) {
+            // With each component's derivative depending on the components before it only,
+            // a stage slot and a stage state left over from other steps (here random values,
+            // and NaN in the stage state's tail) must not change the step's prefix: the
+            // contract of step_prefix_into_with, as a Stepper keeps its scratch.
+            let closed = |t: f64, x: &Vector3<f64>, k: &mut Vector3<f64>| {
+                k[0] = -x[0].sin();
+                k[1] = x[0] * x[1] - 0.5 * x[1];
+                k[2] = (t * x[2]).cos() + x[1] * x[2];
+            };
+            let x = Vector3::from(x);
+            let n = n.min(3);
+            for tab in Method::ALL.map(Method::tableau) {
+                let mut fresh = x;
+                tab.step_prefix_into(t, h, &x, n, closed, &mut fresh);
+                let mut scratch = ChainScratch {
+                    k: Vector3::new(junk[0], junk[1], junk[2]),
+                    xi: Vector3::from_fn(|i, _| if i < n { junk[3 + i] } else { f64::NAN }),
+                };
+                for _ in 0..2 {
+                    let mut kept = x;
+                    tab.step_prefix_into_with(t, h, &x, n, closed, &mut kept, &mut scratch);
+                    prop_assert_eq!(kept.map(f64::to_bits), fresh.map(f64::to_bits), "{}", tab.name);
+                }
             }
         }
     }

@@ -13,7 +13,7 @@ use crate::actuators::{
     ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, SurfacePose, Thruster,
 };
 use crate::hydro::{AddedMass, Damping, Restoring};
-use crate::integrator::ButcherTableau;
+use crate::integrator::{ButcherTableau, ChainScratch};
 use crate::math::{quaternion_derivative, rotation_from_wxyz};
 use crate::rigid_body::RigidBody;
 use nalgebra::{Cholesky, Matrix3, Matrix6, Vector3, Vector6};
@@ -797,7 +797,8 @@ impl Vehicle {
 /// commands, the surface poses with their sin δ and cos δ, the wrench of each thruster without
 /// a lag, the state slots that can change) while the inputs stay the same. The runner keeps
 /// one per run: scenario inputs change at breakpoints, not at every step, so most steps
-/// prepare nothing.
+/// prepare nothing. The held step also keeps the integrator's stage slot and stage state, so
+/// that it neither zeroes nor copies them at each step.
 ///
 /// Results are those of [`Vehicle::step_held`] and [`Vehicle::step`], bit for bit (where a
 /// state is NaN, which NaN may differ: the compiler may order an operation's operands
@@ -830,6 +831,8 @@ pub struct Stepper<'v> {
     // last step went through the per-stage path).
     held: Option<Inputs>,
     live: usize,
+    // The integrator's stage slot and stage state, kept from step to step.
+    scratch: ChainScratch<STATE_DIM>,
 }
 
 impl<'v> Stepper<'v> {
@@ -840,6 +843,7 @@ impl<'v> Stepper<'v> {
             prepared: Prepared::empty(),
             held: None,
             live: STATE_DIM,
+            scratch: ChainScratch::zeros(),
         }
     }
 
@@ -869,7 +873,19 @@ impl<'v> Stepper<'v> {
             self.live = v.live_slots(&self.prepared);
             self.held = Some(*inputs);
         }
-        v.step_prepared(tableau, t, h, x, &self.prepared, self.live)
+        let mut next = *x;
+        let p = &self.prepared;
+        tableau.step_prefix_into_with(
+            t,
+            h,
+            x,
+            self.live,
+            |_, xs, dx| v.derivative_into(xs, p, dx),
+            &mut next,
+            &mut self.scratch,
+        );
+        normalize_quaternion(&mut next);
+        next
     }
 
     /// [`Vehicle::step`]: the inputs at each stage, the surface poses kept while a deflection
@@ -1078,19 +1094,36 @@ mod tests {
 
     /// The shipped vehicle with a first-order lag of 0.15 s on its thruster.
     fn acutus_with_lagged_thruster() -> Vehicle {
+        let v = acutus_edited(
+            "max_command_v = 16.0",
+            "max_command_v = 16.0\ntime_constant_s = 0.15",
+        );
+        assert_eq!(v.thrusters()[0].time_constant_s(), 0.15);
+        v
+    }
+
+    /// The shipped vehicle with rotors that follow their commands at once: no lag slots live.
+    fn acutus_with_instant_rotors() -> Vehicle {
+        let v = acutus_edited("time_constant_s = 0.06", "");
+        assert!(
+            v.aerial()
+                .rotors()
+                .iter()
+                .all(|r| r.time_constant_s() == 0.0)
+        );
+        v
+    }
+
+    /// The shipped vehicle with `from` replaced by `to` in its TOML.
+    fn acutus_edited(from: &str, to: &str) -> Vehicle {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("data/vehicles/acutus/vehicle.toml");
         let text = std::fs::read_to_string(&path)
             .expect("the shipped vehicle")
-            .replace(
-                "max_command_v = 16.0",
-                "max_command_v = 16.0\ntime_constant_s = 0.15",
-            );
+            .replace(from, to);
         let src = crate::config::Source::from_text(&path, text);
         let cfg: crate::config::VehicleConfig = src.parse().expect("parses");
-        let v = cfg.build(&src).expect("builds");
-        assert_eq!(v.thrusters()[0].time_constant_s(), 0.15);
-        v
+        cfg.build(&src).expect("builds")
     }
 
     #[test]
@@ -1123,6 +1156,57 @@ mod tests {
         for hull in [v.hull(), v.aerial().hull(), &offset] {
             let full = hull.mass_matrix_inverse() * (tau + hull.wrench(&r_nb, &nu));
             assert_eq!(hull.acceleration(&r_nb, &nu, &tau), full);
+        }
+    }
+
+    #[test]
+    fn the_live_slots_derivative_depends_on_the_live_slots_alone() {
+        // A Stepper keeps its stage state from step to step with a stale tail (the slots past
+        // `live_slots`): the derivative's live part must not read it. NaN in every dead slot
+        // must leave the live part of the derivative unchanged, in every medium, with and
+        // without a lagged thruster and a moving controller slot.
+        for v in [
+            acutus(),
+            acutus_with_lagged_thruster(),
+            acutus_with_instant_rotors(),
+        ] {
+            for medium in [Medium::Water, Medium::Air, Medium::Blend] {
+                for control in [None, Some(2)] {
+                    let mut u = Inputs {
+                        medium,
+                        rotors_on: true,
+                        thrusters_v: [10.0, 0.0, 0.0, 0.0],
+                        rotors_rad_s: [500.0, 520.0, 510.0, 505.0, 0.0, 0.0, 0.0, 0.0],
+                        ..Inputs::default()
+                    };
+                    u.surfaces_rad[..3].copy_from_slice(&[0.2, -0.1, 0.05]);
+                    if let Some(j) = control {
+                        u.control_dot[j] = 0.5;
+                    }
+                    let mut p = Prepared::empty();
+                    p.update(&v, &u);
+                    let live = v.live_slots(&p);
+                    let mut x = crate::fixtures::cylinder_in_motion();
+                    x[2] = if medium == Medium::Blend { 0.0 } else { 2.0 };
+                    for i in IDX_AUX..STATE_DIM {
+                        x[i] = 300.0 + i as f64;
+                    }
+                    let mut stale = x;
+                    for i in live..STATE_DIM {
+                        stale[i] = f64::NAN;
+                    }
+                    let (mut dx, mut dx_stale) = (StateVector::zeros(), StateVector::zeros());
+                    v.derivative_into(&x, &p, &mut dx);
+                    v.derivative_into(&stale, &p, &mut dx_stale);
+                    let bits = |d: &StateVector| d.rows(0, live).map(f64::to_bits);
+                    assert_eq!(
+                        bits(&dx),
+                        bits(&dx_stale),
+                        "{medium:?}, control {control:?}"
+                    );
+                    assert!(dx.rows(0, live).iter().all(|d| d.is_finite()));
+                }
+            }
         }
     }
 
