@@ -69,22 +69,36 @@ struct Diagonal {
     quadratic_pos: [f64; 6],
     linear_neg: [f64; 6],
     quadratic_neg: [f64; 6],
+    // The two signs' coefficients have the same bits (any drag without a fitted asymmetry, as
+    // the aerial hull's): the sign need not pick them.
+    symmetric: bool,
 }
 
 impl Diagonal {
     fn new(m: [&Matrix6<f64>; 4]) -> Self {
         let d = |k: usize| std::array::from_fn(|i| m[k][(i, i)]);
+        let same = |a: &[f64; 6], b: &[f64; 6]| a.map(f64::to_bits) == b.map(f64::to_bits);
+        let (linear_pos, quadratic_pos, linear_neg, quadratic_neg) = (d(0), d(1), d(2), d(3));
         Self {
-            linear_pos: d(0),
-            quadratic_pos: d(1),
-            linear_neg: d(2),
-            quadratic_neg: d(3),
+            symmetric: same(&linear_pos, &linear_neg) && same(&quadratic_pos, &quadratic_neg),
+            linear_pos,
+            quadratic_pos,
+            linear_neg,
+            quadratic_neg,
         }
     }
 
     /// out_i += (L_ii + Q_ii |ν_i|) ν_i for each i, the set chosen by the sign of ν_i as in
     /// [`Entry::term`]. A zero ν_i adds ±0, which changes no `out_i`: sums that start from
     /// +0 are never -0 (x + (-x) rounds to +0), and x + ±0 = x for every other x.
+    #[inline(always)]
+    fn add_symmetric_to(&self, out: &mut Vector6<f64>, nu: &Vector6<f64>) {
+        for i in 0..6 {
+            let n = nu[i];
+            out[i] += (self.linear_pos[i] + self.quadratic_pos[i] * n.abs()) * n;
+        }
+    }
+
     #[inline(always)]
     fn add_to(&self, out: &mut Vector6<f64>, nu: &Vector6<f64>) {
         for i in 0..6 {
@@ -206,10 +220,16 @@ impl Damping {
     /// Each row is summed in increasing j, as the full sum over all 36 entries is (the terms
     /// below the diagonal, then the diagonal, then those above), but over the nonzero
     /// coefficients only: a zero coefficient adds (0 + 0·|ν_j|) ν_j = ±0, which changes no
-    /// sum, so the result is the full sum's (for finite ν).
+    /// sum, so the result is the full sum's (for finite ν). A diagonal damping with the same
+    /// coefficients for both signs (the aerial hull's drag) skips choosing them by the sign of
+    /// ν_i: the same terms, without the six selections per call.
     #[inline]
     pub fn wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
         let mut out = Vector6::zeros();
+        if self.diagonal.symmetric && self.lower.len == 0 && self.upper.len == 0 {
+            self.diagonal.add_symmetric_to(&mut out, nu);
+            return out;
+        }
         self.lower.add_to(&mut out, nu);
         self.diagonal.add_to(&mut out, nu);
         self.upper.add_to(&mut out, nu);
@@ -350,6 +370,23 @@ mod tests {
             let nu = Vector6::from(nu);
             prop_assert_eq!(d.wrench(&nu), dense_wrench(&d, &nu));
             prop_assert_eq!(d.wrench(&nu), d.d(&nu) * nu);
+        }
+
+        #[test]
+        fn symmetric_diagonal_damping_skips_the_sign_to_the_bit(
+            l in prop::array::uniform6(prop_oneof![Just(0.0), Just(-0.0), 0.0f64..50.0]),
+            q in prop::array::uniform6(prop_oneof![Just(0.0), 0.0f64..50.0]),
+            nu in prop::array::uniform6(prop_oneof![Just(0.0), Just(-0.0), -3.0f64..3.0]),
+        ) {
+            // The aerial hull's kind of drag: the fast path that does not pick coefficients by
+            // sign must give the full sum's bits, signed zeros included.
+            let d = Damping::new(
+                Matrix6::from_diagonal(&Vector6::from(l)),
+                Matrix6::from_diagonal(&Vector6::from(q)),
+            );
+            prop_assert!(d.diagonal.symmetric && d.lower.len == 0 && d.upper.len == 0);
+            let nu = Vector6::from(nu);
+            prop_assert_eq!(d.wrench(&nu).map(f64::to_bits), dense_wrench(&d, &nu).map(f64::to_bits));
         }
 
         #[test]
