@@ -433,6 +433,19 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> SurfaceLoads {
+        let flow = self.section_flow(pose, plane, v_b, omega_b);
+        self.loads_from_flow(pose, plane, &flow, rho)
+    }
+
+    /// The first half of [`ControlSurface::loads_in_plane`]: v_c, v_n and α.
+    #[inline(always)]
+    fn section_flow(
+        &self,
+        pose: &SurfacePose,
+        plane: &PlaneFrame,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+    ) -> SectionFlow {
         let (chord, normal) = (&pose.chord, &pose.normal);
         let mut vc = v_b.dot(chord);
         let mut vn = v_b.dot(normal);
@@ -440,13 +453,27 @@ impl ControlSurface {
             vc += omega_b.dot(&plane.flow_c);
             vn += omega_b.dot(&plane.flow_n);
         }
+        // atan2(0, 0) = 0: a still plate gets α = 0, and no loads below.
+        let alpha_rad = atan2_first_quadrant(vn.abs(), vc.abs());
+        SectionFlow { vc, vn, alpha_rad }
+    }
+
+    /// The second half of [`ControlSurface::loads_in_plane`]: the loads from the section flow.
+    #[inline(always)]
+    fn loads_from_flow(
+        &self,
+        pose: &SurfacePose,
+        plane: &PlaneFrame,
+        flow: &SectionFlow,
+        rho: f64,
+    ) -> SurfaceLoads {
+        let SectionFlow { vc, vn, alpha_rad } = *flow;
         let speed2 = vc * vc + vn * vn;
         if speed2 == 0.0 {
             return SurfaceLoads::default();
         }
         let speed = speed2.sqrt();
-        let alpha = atan2_first_quadrant(vn.abs(), vc.abs());
-        let c = self.coefficients.locate(alpha);
+        let c = self.coefficients.locate(alpha_rad);
         let (cd, cl) = (
             self.coefficients.value(c, self.cd_col),
             self.coefficients.value(c, self.cl_col),
@@ -459,11 +486,12 @@ impl ControlSurface {
         let fc = -k * (cd * vc + scl * vn);
         let fn_ = k * (scl * vc - cd * vn);
         let (drag, lift) = (q * cd, q * cl);
+        let (chord, normal) = (&pose.chord, &pose.normal);
         let f = chord * fc + normal * fn_;
         let m = plane.arm_c * fc + plane.arm_n * fn_;
         SurfaceLoads {
             speed_m_s: speed,
-            alpha_rad: alpha,
+            alpha_rad,
             drag_n: drag,
             lift_n: lift,
             wrench: Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z),
@@ -544,8 +572,7 @@ impl ControlSurface {
         }
     }
 
-    /// [`ControlSurface::wrench`] at a pose from [`ControlSurface::pose`] (the hot-loop entry
-    /// point).
+    /// [`ControlSurface::wrench`] at a pose from [`ControlSurface::pose`].
     #[inline]
     pub(crate) fn wrench_posed(
         &self,
@@ -554,8 +581,59 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> Vector6<f64> {
-        self.loads_posed(pose, v_b, omega_b, rho).wrench
+        let flow = self.section_flow_posed(pose, v_b, omega_b);
+        self.wrench_with_flow(pose, &flow, v_b, omega_b, rho)
     }
+
+    /// The section flow and angle of attack of a surface at `pose`, for
+    /// [`ControlSurface::wrench_with_flow`]: the hot loop's first pass. A surface whose hinge
+    /// is not normal to body x (or whose arm follows the flow) is evaluated whole in the second
+    /// pass, and gets zeros here.
+    ///
+    /// The pass exists for speed. The arctangent is a chain of about 80 cycles of dependent
+    /// operations (a division, then a polynomial). When each surface was evaluated whole, one
+    /// after another, the processor ran the three surfaces' chains mostly in turn. Taking
+    /// every angle first lets them run side by side: 0.86 of the underwater step's time, with
+    /// the same operations.
+    #[inline(always)]
+    pub(crate) fn section_flow_posed(
+        &self,
+        pose: &SurfacePose,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+    ) -> SectionFlow {
+        match &pose.plane {
+            Some(plane) => self.section_flow(pose, plane, v_b, omega_b),
+            None => SectionFlow::default(),
+        }
+    }
+
+    /// [`ControlSurface::wrench_posed`] with the section flow from
+    /// [`ControlSurface::section_flow_posed`] at the same pose, body velocity and rate: the hot
+    /// loop's second pass.
+    #[inline(always)]
+    pub(crate) fn wrench_with_flow(
+        &self,
+        pose: &SurfacePose,
+        flow: &SectionFlow,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> Vector6<f64> {
+        match &pose.plane {
+            Some(plane) => self.loads_from_flow(pose, plane, flow, rho).wrench,
+            None => self.loads_general(pose, v_b, omega_b, rho).wrench,
+        }
+    }
+}
+
+/// The flow over an in-plane surface, resolved on its chord and normal: v_c, v_n (m/s) and the
+/// angle of attack α = atan2(|v_n|, |v_c|) (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct SectionFlow {
+    vc: f64,
+    vn: f64,
+    alpha_rad: f64,
 }
 
 /// A control surface at one deflection: what [`ControlSurface::pose`] computes from δ alone.

@@ -6,8 +6,8 @@ mod control_surface;
 mod rotor;
 mod thruster;
 
-pub(crate) use control_surface::SurfacePose;
 pub use control_surface::{ControlSurface, CpArm, SurfaceKind, SurfaceLoads};
+pub(crate) use control_surface::{SectionFlow, SurfacePose};
 pub use rotor::{Rotor, RotorCurve};
 pub use thruster::Thruster;
 

@@ -10,7 +10,8 @@ pub use state::{
 pub(crate) use state::{nu_of, quaternion_of};
 
 use crate::actuators::{
-    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, SurfacePose, Thruster,
+    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, SectionFlow, SurfacePose,
+    Thruster,
 };
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::integrator::{ButcherTableau, ChainScratch};
@@ -563,8 +564,14 @@ impl Vehicle {
             Medium::Water => {
                 let rho = self.environment.water_density_kg_m3;
                 if let Some(poses) = &p.surfaces {
-                    for (k, s) in self.surfaces.iter().enumerate() {
-                        tau += s.wrench_posed(&poses[k], &v_b, &omega_b, rho);
+                    // Every angle of attack first, then the loads: see
+                    // `ControlSurface::section_flow_posed`.
+                    let mut flows = [SectionFlow::default(); MAX_SURFACES];
+                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&mut flows) {
+                        *flow = s.section_flow_posed(pose, &v_b, &omega_b);
+                    }
+                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&flows) {
+                        tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
                     }
                 }
                 for (k, t) in self.thrusters.iter().enumerate() {
@@ -1156,6 +1163,36 @@ mod tests {
         for hull in [v.hull(), v.aerial().hull(), &offset] {
             let full = hull.mass_matrix_inverse() * (tau + hull.wrench(&r_nb, &nu));
             assert_eq!(hull.acceleration(&r_nb, &nu, &tau), full);
+        }
+    }
+
+    #[test]
+    fn the_derivative_accelerates_by_the_listed_loads() {
+        // ν̇ from the hot loop (two passes over the surfaces, prepared inputs) against
+        // M⁻¹ Σ loads from `Vehicle::loads` (each surface evaluated whole): a surface paired
+        // with another's flow or pose would break it, since each surface has its own
+        // deflection, and in some states the rudder stalls while the flaps do not.
+        let v = acutus();
+        for (i, deflections) in [[0.2, -0.05, -0.05], [-0.4, 0.3, -0.6], [0.0, 0.5, 0.1]]
+            .iter()
+            .enumerate()
+        {
+            let mut u = Inputs {
+                thrusters_v: [12.0, 0.0, 0.0, 0.0],
+                ..Inputs::default()
+            };
+            u.surfaces_rad[..3].copy_from_slice(deflections);
+            let mut x = crate::fixtures::cylinder_in_motion();
+            x[2] = 2.0;
+            x[7] = 1.2 - 0.5 * i as f64;
+            x[8] = 0.3 * i as f64 - 0.2;
+            x[12] = 0.4;
+            let nu_dot = v.derivative(&x, &u).fixed_rows::<6>(IDX_VEL).into_owned();
+            let want = v.hull().mass_matrix_inverse() * v.loads(&x, &u).total();
+            assert!(
+                (nu_dot - want).amax() <= 1e-12 * want.amax(),
+                "{deflections:?}: {nu_dot} vs {want}"
+            );
         }
     }
 
