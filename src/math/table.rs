@@ -51,6 +51,9 @@ pub struct Table {
     extrapolation: Extrapolation,
 }
 
+/// The largest segment index a table may have: [`Table::locate`] converts to `u32`.
+const MAX_SEGMENT: usize = u32::MAX as usize;
+
 /// What keeps neighbouring breakpoints `a` then `b` (SI, finite, a < b) from being used, if
 /// anything: [`Table::locate`] computes s = (x − a)·(1 / (b − a)), so the width and its
 /// reciprocal must be finite. The reciprocal is then positive, and s is never NaN for a
@@ -112,6 +115,16 @@ impl Table {
             return Err(err(
                 None,
                 format!("needs at least 2 data rows, got {}", x.len()),
+            ));
+        }
+        if x.len() - 2 > MAX_SEGMENT {
+            return Err(err(
+                None,
+                format!(
+                    "may have at most {} data rows, got {}",
+                    MAX_SEGMENT + 2,
+                    x.len()
+                ),
             ));
         }
         for (k, w) in x.windows(2).enumerate() {
@@ -409,11 +422,14 @@ impl Table {
         let i = match self.uniform {
             Some((x0, inv_dx)) => {
                 let f = (x - x0) * inv_dx;
-                // `as usize` truncates toward zero and saturates (negatives and NaN to 0), so
-                // for f ≥ 0 it is floor(f) and below 0 it gives 0 as clamping would: the same
-                // index as `f.floor().max(0.0)` without the call to `floor` (a libm call on
-                // x86-64 without SSE4.1). The min keeps the last segment.
-                (f as usize).min(n - 2)
+                // `as u32` truncates toward zero and saturates (negatives and NaN to 0, beyond
+                // u32::MAX to it), so for f ≥ 0 it is floor(f) and below 0 it gives 0 as
+                // clamping would: the same index as `f.floor().max(0.0)` without the call to
+                // `floor` (a libm call on x86-64 without SSE4.1). The min keeps the last
+                // segment, which is at most u32::MAX (checked at construction), so saturating
+                // there changes nothing. A u32 takes half the instructions of a usize, whose
+                // saturating conversion needs two signed ones.
+                ((f as u32) as usize).min(n - 2)
             }
             None => self
                 .x
@@ -579,6 +595,9 @@ mod tests {
             1e-300,
             0.25,
             2.5,
+            // f just below and beyond 2³², where a u32 saturates.
+            1.07e9,
+            1.08e9,
             1e300,
             f64::NAN,
             f64::INFINITY,
