@@ -1,7 +1,7 @@
 //! A control surface (rudder or flap) as a flat plate with tabulated lift and drag
 //! coefficients: the paper's eq. (2)-(9) written in 3-D.
 
-use crate::math::{Table, atan2_first_quadrant};
+use crate::math::{ColumnPair, Table, atan2_first_quadrant};
 use nalgebra::{Unit, Vector3, Vector6};
 use serde::Deserialize;
 
@@ -91,6 +91,8 @@ pub struct ControlSurface {
     limits_rad: (f64, f64),
     rotational_flow: bool,
     // Derived from the fields above by the constructors, for the hot loop.
+    // (C_D, C_L) against α.
+    cd_cl: ColumnPair,
     r_cp_m: Vector3<f64>,
     turn: HingeRotation,
 }
@@ -226,6 +228,7 @@ impl ControlSurface {
             arm_m: Vector3::zeros(),
             arm_rotation: CpArm::Deflection,
             hinge,
+            cd_cl: coefficients.pair(cd_col, cl_col),
             coefficients,
             cl_col,
             cd_col,
@@ -319,6 +322,11 @@ impl ControlSurface {
     /// The coefficient table.
     pub fn coefficients(&self) -> &Table {
         &self.coefficients
+    }
+
+    /// The columns of [`ControlSurface::coefficients`] that hold C_L and C_D: (cl, cd).
+    pub fn coefficient_columns(&self) -> (usize, usize) {
+        (self.cl_col, self.cd_col)
     }
 
     /// Clamps a commanded deflection to the limits, rad.
@@ -473,11 +481,7 @@ impl ControlSurface {
             return SurfaceLoads::default();
         }
         let speed = speed2.sqrt();
-        let c = self.coefficients.locate(alpha_rad);
-        let (cd, cl) = (
-            self.coefficients.value(c, self.cd_col),
-            self.coefficients.value(c, self.cl_col),
-        );
+        let (cd, cl) = self.cd_cl.eval(alpha_rad);
         let half_rho_a = 0.5 * rho * self.area_m2;
         let q = half_rho_a * speed2;
         // F_d v_c / V = ½ρA V C_D v_c: the speed multiplies instead of dividing.
@@ -524,10 +528,9 @@ impl ControlSurface {
         let (chord, normal) = (&pose.chord, &pose.normal);
         let (vc, vn) = (v_p.dot(chord), v_p.dot(normal));
         let alpha = atan2_first_quadrant(vn.abs(), vc.abs());
-        let c = self.coefficients.locate(alpha);
+        let (cd, cl) = self.cd_cl.eval(alpha);
         let q = 0.5 * rho * self.area_m2 * speed2;
-        let drag = q * self.coefficients.value(c, self.cd_col);
-        let lift = q * self.coefficients.value(c, self.cl_col);
+        let (drag, lift) = (q * cd, q * cl);
         // l̂ ⟂ flow in the section plane, on the side opposite the flow's normal component
         // (the water pushes the plate that way).
         let l_raw = h.cross(&dir);
@@ -723,8 +726,9 @@ mod tests {
         let alpha = crate::math::atan2_first_quadrant(vn.abs(), vc.abs());
         let c = s.coefficients.locate(alpha);
         let q = 0.5 * rho * s.area_m2 * speed2;
-        let drag = q * s.coefficients.value(c, s.cd_col);
-        let lift = q * s.coefficients.value(c, s.cl_col);
+        let (cl_col, cd_col) = s.coefficient_columns();
+        let drag = q * s.coefficients.value(c, cd_col);
+        let lift = q * s.coefficients.value(c, cl_col);
         let l_raw = h.cross(&dir);
         let l_hat = if l_raw.dot(&normal) * vn > 0.0 {
             -l_raw

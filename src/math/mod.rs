@@ -14,7 +14,7 @@ pub use angle::atan2_first_quadrant;
 
 pub use rotation::{Attitude, EulerZyx, j_euler, j_quaternion, quaternion_rate, ssa, t_euler};
 pub(crate) use rotation::{down_in_body, quaternion_derivative, rotation_from_wxyz};
-pub use table::{Cursor, Extrapolation, Table, XColumn};
+pub use table::{ColumnPair, Cursor, Extrapolation, Table, XColumn};
 
 use nalgebra::{Matrix3, Vector3};
 

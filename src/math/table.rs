@@ -418,36 +418,35 @@ impl Table {
     /// Always inlined: it sits on the critical path of every surface and thruster evaluation.
     #[inline(always)]
     pub fn locate(&self, x: f64) -> Cursor {
-        let n = self.x.len();
-        let i = match self.uniform {
-            Some((x0, inv_dx)) => {
-                let f = (x - x0) * inv_dx;
-                // `as u32` truncates toward zero and saturates (negatives and NaN to 0, beyond
-                // u32::MAX to it), so for f ≥ 0 it is floor(f) and below 0 it gives 0 as
-                // clamping would: the same index as `f.floor().max(0.0)` without the call to
-                // `floor` (a libm call on x86-64 without SSE4.1). The min keeps the last
-                // segment, which is at most u32::MAX (checked at construction), so saturating
-                // there changes nothing. A u32 takes half the instructions of a usize, whose
-                // saturating conversion needs two signed ones.
-                ((f as u32) as usize).min(n - 2)
-            }
-            None => self
-                .x
-                .partition_point(|&xi| xi <= x)
-                .saturating_sub(1)
-                .min(n - 2),
-        };
-        // s = (x - x_i) / (x_{i+1} - x_i), with the reciprocal stored; exactly 1 at x_{i+1}
-        // (the last breakpoint), where the product may round just below.
-        let mut s = if x == self.x[i + 1] {
-            1.0
-        } else {
-            (x - self.x[i]) * self.inv_width[i]
-        };
-        if self.extrapolation == Extrapolation::Clamp {
-            s = s.clamp(0.0, 1.0);
-        }
+        let i = segment_index(&self.x, self.uniform, x);
+        let s = fraction(
+            x,
+            (self.x[i], self.x[i + 1]),
+            self.inv_width[i],
+            self.extrapolation,
+        );
         Cursor { i, s }
+    }
+
+    /// Columns `a` and `b` laid out segment by segment ([`ColumnPair`]), for a loop that
+    /// reads both at every lookup. Panics if either is not a column of the table.
+    pub fn pair(&self, a: usize, b: usize) -> ColumnPair {
+        let nc = self.columns.len();
+        assert!(a < nc && b < nc, "columns {a} and {b} of a table of {nc}");
+        let at = |row: usize| [self.y[row * nc + a], self.y[row * nc + b]];
+        ColumnPair {
+            x: self.x.clone(),
+            uniform: self.uniform,
+            extrapolation: self.extrapolation,
+            segments: (0..self.x.len() - 1)
+                .map(|i| PairSegment {
+                    x: (self.x[i], self.x[i + 1]),
+                    inv_width: self.inv_width[i],
+                    y0: at(i),
+                    y1: at(i + 1),
+                })
+                .collect(),
+        }
     }
 
     /// Column `col` at a located x.
@@ -475,6 +474,81 @@ impl Table {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
                 (lo.min(v), hi.max(v))
             })
+    }
+}
+
+/// The segment of `x` (SI) in breakpoints `xs`: O(1) on a uniform grid `(x_0, 1/Δx)`, binary
+/// search otherwise; clamped to the first and last segments (so NaN falls in the first).
+#[inline(always)]
+fn segment_index(xs: &[f64], uniform: Option<(f64, f64)>, x: f64) -> usize {
+    let n = xs.len();
+    match uniform {
+        Some((x0, inv_dx)) => {
+            let f = (x - x0) * inv_dx;
+            // `as u32` truncates toward zero and saturates (negatives and NaN to 0, beyond
+            // u32::MAX to it), so for f ≥ 0 it is floor(f) and below 0 it gives 0 as clamping
+            // would: the same index as `f.floor().max(0.0)` without the call to `floor` (a
+            // libm call on x86-64 without SSE4.1). The min keeps the last segment, which is at
+            // most u32::MAX (checked at construction), so saturating there changes nothing. A
+            // u32 takes half the instructions of a usize, whose saturating conversion needs
+            // two signed ones.
+            ((f as u32) as usize).min(n - 2)
+        }
+        None => xs
+            .partition_point(|&xi| xi <= x)
+            .saturating_sub(1)
+            .min(n - 2),
+    }
+}
+
+/// s = (x - x_i) / (x_{i+1} - x_i) along the segment `(x_i, x_{i+1})`, with the reciprocal
+/// width given; exactly 1 at x_{i+1} (the last breakpoint), where the product may round just
+/// below; within [0, 1] when the table clamps.
+#[inline(always)]
+fn fraction(x: f64, (x_i, x_next): (f64, f64), inv_width: f64, policy: Extrapolation) -> f64 {
+    let s = if x == x_next {
+        1.0
+    } else {
+        (x - x_i) * inv_width
+    };
+    match policy {
+        Extrapolation::Clamp => s.clamp(0.0, 1.0),
+        Extrapolation::Linear => s,
+    }
+}
+
+/// Two columns of a [`Table`], laid out segment by segment for a loop that reads both at every
+/// lookup (a control surface's C_D and C_L, twelve times per RK4 step): each segment's
+/// breakpoints, reciprocal width and the two columns' end values sit in one record, read
+/// with one bounds check where the table's own lookup makes six and two index products.
+/// Values are those of [`Table::eval`] for the same columns, bit for bit. Made by
+/// [`Table::pair`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnPair {
+    x: Vec<f64>,
+    uniform: Option<(f64, f64)>,
+    extrapolation: Extrapolation,
+    segments: Vec<PairSegment>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PairSegment {
+    x: (f64, f64),
+    inv_width: f64,
+    y0: [f64; 2],
+    y1: [f64; 2],
+}
+
+impl ColumnPair {
+    /// Both columns at `x` (SI): `(table.eval(a, x), table.eval(b, x))`.
+    #[inline(always)]
+    pub fn eval(&self, x: f64) -> (f64, f64) {
+        let g = &self.segments[segment_index(&self.x, self.uniform, x)];
+        let s = fraction(x, g.x, g.inv_width, self.extrapolation);
+        (
+            g.y0[0] + (g.y1[0] - g.y0[0]) * s,
+            g.y0[1] + (g.y1[1] - g.y0[1]) * s,
+        )
     }
 }
 
@@ -856,6 +930,40 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn a_column_pair_gives_the_tables_values_to_the_bit(
+            steps in prop::collection::vec(0.01f64..2.0, 1..12),
+            uniform in any::<bool>(),
+            x0 in -2.0f64..2.0,
+            ys in prop::collection::vec(-50.0f64..50.0, 39),
+            queries in prop::collection::vec(-30.0f64..30.0, 24),
+        ) {
+            // On uniform and irregular grids, under both policies, at random points, at every
+            // breakpoint and just either side of it, beyond both ends and at NaN and ±∞: the
+            // pair of columns 2 and 0 of a three-column table.
+            let n = steps.len() + 1;
+            let mut xs = vec![x0];
+            for (k, d) in steps.iter().enumerate() {
+                xs.push(xs[k] + if uniform { steps[0] } else { *d });
+            }
+            let columns: Vec<(String, Vec<f64>)> = (0..3)
+                .map(|c| (format!("y{c}"), ys[c * 13..c * 13 + n].to_vec()))
+                .collect();
+            for ext in [Extrapolation::Clamp, Extrapolation::Linear] {
+                let t = Table::from_columns(Path::new("t"), "x", xs.clone(), columns.clone(), ext)
+                    .unwrap();
+                let pair = t.pair(2, 0);
+                let near = xs.iter().flat_map(|&x| [x.next_down(), x, x.next_up()]);
+                let special = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1e300, 1e300, -0.0];
+                for q in queries.iter().copied().chain(near).chain(special) {
+                    let (a, b) = pair.eval(q);
+                    let bits = |v: f64| if v.is_nan() { u64::MAX } else { v.to_bits() };
+                    prop_assert_eq!(bits(a), bits(t.eval(2, q)), "{:?} at {}", ext, q);
+                    prop_assert_eq!(bits(b), bits(t.eval(0, q)), "{:?} at {}", ext, q);
+                }
+            }
+        }
+
         #[test]
         fn accepted_tables_interpolate_to_finite_values(
             mut xs in prop::collection::vec(extreme(), 2..8),
