@@ -18,6 +18,10 @@ pub struct RigidBody {
     inertia_o_kg_m2: Matrix3<f64>,
     m_rb: Matrix6<f64>,
     coriolis: bool,
+    // The diagonal of the inertia about o_b when the CG is at o_b and the inertia is diagonal
+    // there (the reference vehicle's case): `coriolis_wrench` then drops the terms that are
+    // products with zeros.
+    principal_at_origin: Option<Vector3<f64>>,
 }
 
 impl RigidBody {
@@ -48,6 +52,9 @@ impl RigidBody {
             inertia_o_kg_m2: inertia_o,
             m_rb,
             coriolis,
+            principal_at_origin: (r_g_m == Vector3::zeros()
+                && inertia_o == Matrix3::from_diagonal(&inertia_o.diagonal()))
+            .then(|| inertia_o.diagonal()),
         }
     }
 
@@ -127,6 +134,13 @@ impl RigidBody {
         let w = Vector3::new(nu[3], nu[4], nu[5]);
         let m = self.mass_kg;
         let wxv = w.cross(&v);
+        if let Some(d) = &self.principal_at_origin {
+            // r_g = 0 and I_b = diag(d): the r_g terms and the off-diagonal products are
+            // zeros, which change the general form's sums at most in the sign of a zero.
+            let f = m * wxv;
+            let t = w.cross(&d.component_mul(&w));
+            return Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
+        }
         let f = m * (wxv - w.cross(&self.r_g_m.cross(&w)));
         let t = m * self.r_g_m.cross(&wxv) + w.cross(&(self.inertia_o_kg_m2 * w));
         Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
@@ -172,5 +186,38 @@ mod tests {
             prop_assert!((nu.dot(&(c * nu))).abs() < 1e-11);
             assert_relative_eq!(rb.coriolis_wrench(&nu), c * nu, epsilon = 1e-11);
         }
+
+        #[test]
+        fn principal_axes_at_the_origin_give_the_general_sums(
+            m in 0.1f64..20.0,
+            d in prop::array::uniform3(0.001f64..5.0),
+            nu in prop::array::uniform6(prop_oneof![Just(0.0), -3.0f64..3.0]),
+        ) {
+            // The shortened form for r_g = 0 and a diagonal inertia against the general one,
+            // written out here: equal values (a zero's sign may differ).
+            let i = Matrix3::from_diagonal(&Vector3::from(d));
+            let rb = RigidBody::new(m, Vector3::zeros(), i, true);
+            prop_assert!(rb.principal_at_origin.is_some());
+            let (v, w) = (Vector3::new(nu[0], nu[1], nu[2]), Vector3::new(nu[3], nu[4], nu[5]));
+            let r_g = Vector3::zeros();
+            let wxv = w.cross(&v);
+            let f = m * (wxv - w.cross(&r_g.cross(&w)));
+            let t = m * r_g.cross(&wxv) + w.cross(&(i * w));
+            let general = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
+            prop_assert_eq!(rb.coriolis_wrench(&Vector6::from(nu)), general);
+        }
+    }
+
+    #[test]
+    fn an_offset_cg_or_products_of_inertia_take_the_general_form() {
+        let i = Matrix3::from_diagonal(&Vector3::new(0.5, 1.2, 1.5));
+        assert!(
+            RigidBody::new(12.0, Vector3::zeros(), i, true)
+                .principal_at_origin
+                .is_some()
+        );
+        let offset = RigidBody::new(12.0, Vector3::new(0.0, 0.0, 0.01), i, true);
+        assert!(offset.principal_at_origin.is_none());
+        assert!(body().principal_at_origin.is_none());
     }
 }
