@@ -185,16 +185,12 @@ impl ButcherTableau {
     ) where
         F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
     {
-        let n = n.min(N);
-        if self.is_chain() {
-            let mut scratch = ChainScratch {
-                k: SVector::zeros(),
-                xi: *x,
-            };
-            self.step_chain(t, h, x, n, f, out, &mut scratch);
-        } else {
-            *out = self.step_general(t, h, x, n, f);
-        }
+        // A fresh stage state starts as `x`, so `f` sees `x`'s tail, as documented.
+        let mut scratch = ChainScratch {
+            k: SVector::zeros(),
+            xi: *x,
+        };
+        self.step_prefix_into_with(t, h, x, n, f, out, &mut scratch);
     }
 
     /// [`ButcherTableau::step_prefix_into`] with the chain path's stage slot and stage state
