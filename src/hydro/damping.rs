@@ -29,6 +29,9 @@ pub struct Damping {
     diagonal: Diagonal,
     lower: Sparse,
     upper: Sparse,
+    // Nothing off the diagonal, and the same diagonal for both signs (the aerial drag): the
+    // wrench skips choosing coefficients by sign.
+    symmetric_diagonal: bool,
 }
 
 /// One coefficient position (i, j) with its values (L⁺_ij, Q⁺_ij) and (L⁻_ij, Q⁻_ij).
@@ -69,23 +72,23 @@ struct Diagonal {
     quadratic_pos: [f64; 6],
     linear_neg: [f64; 6],
     quadratic_neg: [f64; 6],
-    // The two signs' coefficients have the same bits (any drag without a fitted asymmetry, as
-    // the aerial hull's): the sign need not pick them.
-    symmetric: bool,
 }
 
 impl Diagonal {
     fn new(m: [&Matrix6<f64>; 4]) -> Self {
         let d = |k: usize| std::array::from_fn(|i| m[k][(i, i)]);
-        let same = |a: &[f64; 6], b: &[f64; 6]| a.map(f64::to_bits) == b.map(f64::to_bits);
-        let (linear_pos, quadratic_pos, linear_neg, quadratic_neg) = (d(0), d(1), d(2), d(3));
         Self {
-            symmetric: same(&linear_pos, &linear_neg) && same(&quadratic_pos, &quadratic_neg),
-            linear_pos,
-            quadratic_pos,
-            linear_neg,
-            quadratic_neg,
+            linear_pos: d(0),
+            quadratic_pos: d(1),
+            linear_neg: d(2),
+            quadratic_neg: d(3),
         }
+    }
+
+    /// Whether the two signs' coefficients have the same bits.
+    fn is_symmetric(&self) -> bool {
+        let same = |a: &[f64; 6], b: &[f64; 6]| a.map(f64::to_bits) == b.map(f64::to_bits);
+        same(&self.linear_pos, &self.linear_neg) && same(&self.quadratic_pos, &self.quadratic_neg)
     }
 
     /// out_i += (L_ii + Q_ii |ν_i|) ν_i for each i, the set chosen by the sign of ν_i as in
@@ -169,14 +172,20 @@ impl Damping {
         quadratic_neg: Matrix6<f64>,
     ) -> Self {
         let m = [&linear_pos, &quadratic_pos, &linear_neg, &quadratic_neg];
+        let (diagonal, lower, upper) = (
+            Diagonal::new(m),
+            Sparse::new(m, false),
+            Sparse::new(m, true),
+        );
         Self {
             linear_pos,
             quadratic_pos,
             linear_neg,
             quadratic_neg,
-            diagonal: Diagonal::new(m),
-            lower: Sparse::new(m, false),
-            upper: Sparse::new(m, true),
+            symmetric_diagonal: diagonal.is_symmetric() && lower.len == 0 && upper.len == 0,
+            diagonal,
+            lower,
+            upper,
         }
     }
 
@@ -226,7 +235,7 @@ impl Damping {
     #[inline]
     pub fn wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
         let mut out = Vector6::zeros();
-        if self.diagonal.symmetric && self.lower.len == 0 && self.upper.len == 0 {
+        if self.symmetric_diagonal {
             self.diagonal.add_symmetric_to(&mut out, nu);
             return out;
         }
@@ -384,7 +393,7 @@ mod tests {
                 Matrix6::from_diagonal(&Vector6::from(l)),
                 Matrix6::from_diagonal(&Vector6::from(q)),
             );
-            prop_assert!(d.diagonal.symmetric && d.lower.len == 0 && d.upper.len == 0);
+            prop_assert!(d.symmetric_diagonal);
             let nu = Vector6::from(nu);
             prop_assert_eq!(d.wrench(&nu).map(f64::to_bits), dense_wrench(&d, &nu).map(f64::to_bits));
         }
