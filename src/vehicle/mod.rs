@@ -663,10 +663,13 @@ impl Vehicle {
     ) -> StateVector {
         let mut p = Prepared::empty();
         p.update(self, inputs);
-        self.step_prepared(tableau, t, h, x, &p, self.live_slots(&p))
+        let live = self.live_slots(&p);
+        self.step_prepared(tableau, t, h, x, (&p, live), &mut ChainScratch::zeros())
     }
 
-    /// One step with prepared held inputs, updating the first `live` state slots.
+    /// One step with prepared held inputs, updating the first `live` state slots, with the
+    /// integrator's working vectors in `scratch` (whatever they hold: the live slots'
+    /// derivative reads the live slots alone).
     #[inline(always)]
     fn step_prepared(
         &self,
@@ -674,17 +677,18 @@ impl Vehicle {
         t: f64,
         h: f64,
         x: &StateVector,
-        p: &Prepared,
-        live: usize,
+        (p, live): (&Prepared, usize),
+        scratch: &mut ChainScratch<STATE_DIM>,
     ) -> StateVector {
         let mut next = *x;
-        tableau.step_prefix_into(
+        tableau.step_prefix_into_with(
             t,
             h,
             x,
             live,
             |_, xs, dx| self.derivative_into(xs, p, dx),
             &mut next,
+            scratch,
         );
         normalize_quaternion(&mut next);
         next
@@ -880,19 +884,14 @@ impl<'v> Stepper<'v> {
             self.live = v.live_slots(&self.prepared);
             self.held = Some(*inputs);
         }
-        let mut next = *x;
-        let p = &self.prepared;
-        tableau.step_prefix_into_with(
+        v.step_prepared(
+            tableau,
             t,
             h,
             x,
-            self.live,
-            |_, xs, dx| v.derivative_into(xs, p, dx),
-            &mut next,
+            (&self.prepared, self.live),
             &mut self.scratch,
-        );
-        normalize_quaternion(&mut next);
-        next
+        )
     }
 
     /// [`Vehicle::step`]: the inputs at each stage, the surface poses kept while a deflection
@@ -1171,7 +1170,7 @@ mod tests {
         // ν̇ from the hot loop (two passes over the surfaces, prepared inputs) against
         // M⁻¹ Σ loads from `Vehicle::loads` (each surface evaluated whole): a surface paired
         // with another's flow or pose would break it, since each surface has its own
-        // deflection, and in some states the rudder stalls while the flaps do not.
+        // deflection.
         let v = acutus();
         for (i, deflections) in [[0.2, -0.05, -0.05], [-0.4, 0.3, -0.6], [0.0, 0.5, 0.1]]
             .iter()
