@@ -165,41 +165,25 @@ impl ButcherTableau {
     where
         F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
     {
-        let mut out = *x;
-        self.step_prefix_into(t, h, x, n, f, &mut out);
-        out
-    }
-
-    /// [`ButcherTableau::step_prefix`] written into `out`, which must hold `x` on entry (its
-    /// tail is carried over as it is): the caller's own vector, so that the result is not copied
-    /// on its way out (41 doubles for the vehicle's state).
-    #[inline(always)]
-    pub(crate) fn step_prefix_into<const N: usize, F>(
-        &self,
-        t: f64,
-        h: f64,
-        x: &SVector<f64, N>,
-        n: usize,
-        f: F,
-        out: &mut SVector<f64, N>,
-    ) where
-        F: FnMut(f64, &SVector<f64, N>, &mut SVector<f64, N>),
-    {
         // A fresh stage state starts as `x`, so `f` sees `x`'s tail, as documented.
         let mut scratch = ChainScratch {
             k: SVector::zeros(),
             xi: *x,
         };
-        self.step_prefix_into_with(t, h, x, n, f, out, &mut scratch);
+        let mut out = *x;
+        self.step_prefix_into_with(t, h, x, n, f, &mut out, &mut scratch);
+        out
     }
 
-    /// [`ButcherTableau::step_prefix_into`] with the chain path's stage slot and stage state
-    /// kept by the caller from step to step, so that a step neither zeroes the one nor copies
-    /// `x` into the other (two 328-byte passes for the vehicle's state). The first stage reads
+    /// [`ButcherTableau::step_prefix`] written into `out`, which must hold `x` on entry (its
+    /// tail is carried over as it is: the caller's own vector, so that the result is not copied
+    /// on its way out), with the chain path's stage slot and stage state kept by the caller
+    /// from step to step, so that a step neither zeroes the one nor copies `x` into the other
+    /// (two 328-byte passes for the vehicle's state). The first stage reads
     /// `x` itself; later stages write the first `n` components of `scratch.xi` and leave the
     /// rest as earlier steps left it. So the first `n` components of `f`'s output must depend
     /// on the first `n` of its state alone (true of a vehicle's live slots, and tested there);
-    /// then the result is that of `step_prefix_into`, bit for bit, whatever the scratch held.
+    /// then the result is that of `step_prefix`, bit for bit, whatever the scratch held.
     #[inline(always)]
     #[expect(
         clippy::too_many_arguments,
@@ -458,8 +442,7 @@ mod tests {
                 random.a[i + 1][i] = if zero_a && i == 1 { 0.0 } else { *ai };
             }
             for tab in Method::ALL.map(Method::tableau).into_iter().chain([random]) {
-                let mut chain = x;
-                tab.step_prefix_into(t, h, &x, n.min(3), pendulum, &mut chain);
+                let chain = tab.step_prefix(t, h, &x, n.min(3), pendulum);
                 let general = tab.step_general(t, h, &x, n.min(3), pendulum);
                 prop_assert_eq!(chain.map(f64::to_bits), general.map(f64::to_bits), "{}", tab.name);
             }
@@ -485,8 +468,7 @@ mod tests {
             let x = Vector3::from(x);
             let n = n.min(3);
             for tab in Method::ALL.map(Method::tableau) {
-                let mut fresh = x;
-                tab.step_prefix_into(t, h, &x, n, closed, &mut fresh);
+                let fresh = tab.step_prefix(t, h, &x, n, closed);
                 let mut scratch = ChainScratch {
                     k: Vector3::new(junk[0], junk[1], junk[2]),
                     xi: Vector3::from_fn(|i, _| if i < n { junk[3 + i] } else { f64::NAN }),
