@@ -374,7 +374,7 @@ impl ControlSurface {
             }
         };
         // With the hinge normal to body x the chord stays in the section plane, and the flow
-        // can be resolved on (ĉ, n̂) directly (see `loads_in_plane`); the arm must not follow
+        // can be resolved on (ĉ, n̂) directly (see `section_flow`); the arm must not follow
         // the flow.
         let plane = match r_cp {
             Some(r) if self.hinge.x == 0.0 => {
@@ -412,10 +412,8 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> SurfaceLoads {
-        match &pose.plane {
-            Some(plane) => self.loads_in_plane(pose, plane, v_b, omega_b, rho),
-            None => self.loads_general(pose, v_b, omega_b, rho),
-        }
+        let flow = self.section_flow_posed(pose, v_b, omega_b);
+        self.loads_with_flow(pose, &flow, v_b, omega_b, rho)
     }
 
     /// The loads for a hinge normal to body x (every shipped surface), resolved on the chord
@@ -431,21 +429,8 @@ impl ControlSurface {
     /// r_cp × F = f_c (r_cp × ĉ) + f_n (r_cp × n̂)
     /// ```
     /// the same loads as [`ControlSurface::loads_general`] up to rounding, with the cross
-    /// products taken once per deflection (in the pose) instead of per evaluation.
-    #[inline(always)]
-    fn loads_in_plane(
-        &self,
-        pose: &SurfacePose,
-        plane: &PlaneFrame,
-        v_b: &Vector3<f64>,
-        omega_b: &Vector3<f64>,
-        rho: f64,
-    ) -> SurfaceLoads {
-        let flow = self.section_flow(pose, plane, v_b, omega_b);
-        self.loads_from_flow(pose, plane, &flow, rho)
-    }
-
-    /// The first half of [`ControlSurface::loads_in_plane`]: v_c, v_n and α.
+    /// products taken once per deflection (in the pose) instead of per evaluation. This first
+    /// half gives v_c, v_n and α; [`ControlSurface::loads_from_flow`] the loads from them.
     #[inline(always)]
     fn section_flow(
         &self,
@@ -466,7 +451,8 @@ impl ControlSurface {
         SectionFlow { vc, vn, alpha_rad }
     }
 
-    /// The second half of [`ControlSurface::loads_in_plane`]: the loads from the section flow.
+    /// The second half of the in-plane evaluation ([`ControlSurface::section_flow`]): the loads
+    /// from the section flow.
     #[inline(always)]
     fn loads_from_flow(
         &self,
@@ -596,8 +582,8 @@ impl ControlSurface {
     /// The pass exists for speed. The arctangent is a chain of about 80 cycles of dependent
     /// operations (a division, then a polynomial). When each surface was evaluated whole, one
     /// after another, the processor ran the three surfaces' chains mostly in turn. Taking
-    /// every angle first lets them run side by side: 0.86 of the underwater step's time, with
-    /// the same operations.
+    /// every angle first lets them run side by side: 0.80-0.82 of the underwater step's time,
+    /// with the same operations.
     #[inline(always)]
     pub(crate) fn section_flow_posed(
         &self,
@@ -623,9 +609,23 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> Vector6<f64> {
+        self.loads_with_flow(pose, flow, v_b, omega_b, rho).wrench
+    }
+
+    /// The loads at `pose` given its section flow from [`ControlSurface::section_flow_posed`]:
+    /// the in-plane second half, or the general evaluation for any other surface.
+    #[inline(always)]
+    fn loads_with_flow(
+        &self,
+        pose: &SurfacePose,
+        flow: &SectionFlow,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> SurfaceLoads {
         match &pose.plane {
-            Some(plane) => self.loads_from_flow(pose, plane, flow, rho).wrench,
-            None => self.loads_general(pose, v_b, omega_b, rho).wrench,
+            Some(plane) => self.loads_from_flow(pose, plane, flow, rho),
+            None => self.loads_general(pose, v_b, omega_b, rho),
         }
     }
 }
