@@ -10,7 +10,7 @@ pub use state::{
 pub(crate) use state::{nu_of, quaternion_of};
 
 use crate::actuators::{
-    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, SectionFlow, SurfacePose,
+    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, PlanePair, Rotor, SurfacePose,
     Thruster,
 };
 use crate::hydro::{AddedMass, Damping, Restoring};
@@ -563,15 +563,11 @@ impl Vehicle {
         match p.medium {
             Medium::Water => {
                 let rho = self.environment.water_density_kg_m3;
-                if let Some(poses) = &p.surfaces {
-                    // Every angle of attack first, then the loads: see
-                    // `ControlSurface::section_flow_posed`.
-                    let mut flows = [SectionFlow::default(); MAX_SURFACES];
-                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&mut flows) {
-                        *flow = s.section_flow_posed(pose, &v_b, &omega_b);
-                    }
-                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&flows) {
-                        tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
+                if let Some(pairs) = &p.pairs {
+                    PlanePair::add_wrenches(pairs, &self.surfaces, &v_b, &omega_b, &mut tau);
+                } else if let Some(poses) = &p.surfaces {
+                    for (s, pose) in self.surfaces.iter().zip(poses) {
+                        tau += s.wrench_posed(pose, &v_b, &omega_b, rho);
                     }
                 }
                 for (k, t) in self.thrusters.iter().enumerate() {
@@ -975,6 +971,8 @@ struct Prepared {
     // Some for a vehicle with surfaces once prepared wet: none to fill (1.7 kB) in air or for
     // a vehicle without surfaces.
     surfaces: Option<[SurfacePose; MAX_SURFACES]>,
+    // The same poses two by two, when every surface is in-plane.
+    pairs: Option<[PlanePair; MAX_SURFACES / 2]>,
     thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
     thrusters_v: [f64; MAX_THRUSTERS],
     rotors_rad_s: [f64; MAX_ROTORS],
@@ -993,6 +991,7 @@ impl Prepared {
             wrench_n: Vector6::zeros(),
             wet: false,
             surfaces: None,
+            pairs: None,
             thruster_wrench: [Vector6::zeros(); MAX_THRUSTERS],
             thrusters_v: [0.0; MAX_THRUSTERS],
             rotors_rad_s: [0.0; MAX_ROTORS],
@@ -1020,15 +1019,29 @@ impl Prepared {
         }
         if self.wet {
             if !v.surfaces.is_empty() {
-                let had_poses = had_poses && self.surfaces.is_some();
+                // The pairs hold the same poses, when every surface is in-plane.
+                let in_plane = v.surfaces.iter().all(ControlSurface::is_in_plane);
+                let had_poses =
+                    had_poses && self.surfaces.is_some() && self.pairs.is_some() == in_plane;
                 let poses = self
                     .surfaces
                     .get_or_insert_with(|| [SurfacePose::default(); MAX_SURFACES]);
+                if !in_plane {
+                    self.pairs = None;
+                }
+                let mut pairs = in_plane.then(|| {
+                    self.pairs
+                        .get_or_insert_with(|| [PlanePair::default(); MAX_SURFACES / 2])
+                });
+                let rho = v.environment.water_density_kg_m3;
                 for (k, s) in v.surfaces.iter().enumerate() {
                     let delta = s.clamp(u.surfaces_rad[k]);
                     let pose = &mut poses[k];
                     if !(had_poses && pose.delta_rad().to_bits() == delta.to_bits()) {
                         *pose = s.pose(delta, ControlSurface::sin_cos(delta));
+                        if let Some(pairs) = &mut pairs {
+                            pairs[k / 2].set(k % 2, s, pose, rho);
+                        }
                     }
                 }
             }
