@@ -546,15 +546,16 @@ impl Vehicle {
         let mut dx = StateVector::zeros();
         let mut p = Prepared::empty();
         p.update(self, inputs);
-        self.derivative_into(x, &p, &mut dx);
+        self.derivative_into(x, &p, STATE_DIM, &mut dx);
         dx
     }
 
-    /// [`Vehicle::derivative`] with prepared inputs, written into `dx`, which must hold zeros
-    /// in the slots of absent actuator lags (never written) and may hold anything elsewhere
-    /// (an earlier stage's derivative: every other slot is written at every call).
+    /// [`Vehicle::derivative`] with prepared inputs, written into the first `live` slots of
+    /// `dx`, which must hold zeros in the slots of absent actuator lags (never written) and
+    /// may hold anything elsewhere (an earlier stage's derivative: every other slot below
+    /// `live` is written at every call). Slots from `live` on are left as they are.
     #[inline]
-    fn derivative_into(&self, x: &StateVector, p: &Prepared, dx: &mut StateVector) {
+    fn derivative_into(&self, x: &StateVector, p: &Prepared, live: usize, dx: &mut StateVector) {
         let q = quaternion_of(x);
         let r_nb = rotation_from_wxyz(q);
         let nu = nu_of(x);
@@ -579,20 +580,24 @@ impl Vehicle {
             Medium::Blend => {}
         }
         // Actuator lags run in either medium (a motor spins up whether or not it acts).
-        for (k, t) in self.thrusters.iter().enumerate() {
-            if t.time_constant_s() > 0.0 {
-                let i = Self::thruster_state_index(k);
-                dx[i] = (p.thrusters_v[k] - x[i]) * t.inv_time_constant();
+        if live > IDX_AUX {
+            for (k, t) in self.thrusters.iter().enumerate() {
+                if t.time_constant_s() > 0.0 {
+                    let i = Self::thruster_state_index(k);
+                    dx[i] = (p.thrusters_v[k] - x[i]) * t.inv_time_constant();
+                }
+            }
+            for (k, r) in self.aerial.rotors.iter().enumerate() {
+                if r.time_constant_s() > 0.0 {
+                    let i = IDX_ROTOR + k;
+                    dx[i] = (p.rotors_rad_s[k] - x[i]) * r.inv_time_constant();
+                }
             }
         }
-        for (k, r) in self.aerial.rotors.iter().enumerate() {
-            if r.time_constant_s() > 0.0 {
-                let i = IDX_ROTOR + k;
-                dx[i] = (p.rotors_rad_s[k] - x[i]) * r.inv_time_constant();
-            }
+        if live > IDX_CONTROL {
+            dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
+                .copy_from_slice(&p.control_dot);
         }
-        dx.fixed_rows_mut::<CONTROL_DIM>(IDX_CONTROL)
-            .copy_from_slice(&p.control_dot);
         if p.frozen {
             // Written, not left: `dx` may hold an earlier stage's derivative.
             dx.fixed_rows_mut::<IDX_AUX>(IDX_POS).fill(0.0);
@@ -643,8 +648,8 @@ impl Vehicle {
     /// [`Vehicle::step`] with the same `inputs` at every stage (inputs held over the step, the
     /// scenarios' default): the commands are clamped, the surface poses and the wrench of each
     /// thruster without a lag are computed once, and the integrator updates only the state slots
-    /// whose derivative can be nonzero (the rigid body, the actuator lags present, the
-    /// controller slots with a nonzero `control_dot`). The result equals
+    /// whose derivative can be nonzero (the rigid body, the actuator lags present and not
+    /// settled at their commands, the controller slots with a nonzero `control_dot`). The result equals
     /// `self.step(tableau, t, h, x, |_, _| *inputs)` (the unused slots are carried over
     /// unchanged, where the full update adds zeros). A [`Stepper`] does the same and keeps
     /// what it prepared for the next step while the inputs do not change.
@@ -659,7 +664,7 @@ impl Vehicle {
     ) -> StateVector {
         let mut p = Prepared::empty();
         p.update(self, inputs);
-        let live = self.live_slots(&p);
+        let live = self.live_at(&p, self.live_slots(&p), x);
         self.step_prepared(tableau, t, h, x, (&p, live), &mut ChainScratch::zeros())
     }
 
@@ -682,7 +687,7 @@ impl Vehicle {
             h,
             x,
             live,
-            |_, xs, dx| self.derivative_into(xs, p, dx),
+            |_, xs, dx| self.derivative_into(xs, p, live, dx),
             &mut next,
             scratch,
         );
@@ -707,6 +712,49 @@ impl Vehicle {
         // NaN counts as nonzero: it must reach the state.
         if let Some(j) = p.control_dot.iter().rposition(|&d| d != 0.0) {
             n = n.max(IDX_CONTROL + j + 1);
+        }
+        n
+    }
+
+    /// `live` (from [`Vehicle::live_slots`]) less the actuator-lag slots at its end that the
+    /// step from `x` leaves unchanged: the step carries them over instead of adding zeros.
+    ///
+    /// A lag state equal to its clamped command, bit for bit, finite and not −0, has the
+    /// derivative (u - x)/T = +0 at every stage, so every stage state and the result hold the
+    /// same value (x + c·(+0) = x for any c when x is not −0); a slot without a lag has +0
+    /// in the stage slot throughout. Either can be left out when nothing live reads it: a
+    /// thruster's state is read by its wrench in water and at the surface, a rotor's by the
+    /// rotor wrench when the rotors act. Underwater with the rotors stopped (the usual case)
+    /// this leaves the rigid body alone: 13 slots instead of 21 for the reference vehicle.
+    #[inline]
+    fn live_at(&self, p: &Prepared, live: usize, x: &StateVector) -> usize {
+        let mut n = live;
+        while n > IDX_AUX {
+            let i = n - 1;
+            let (lag, command, read) = if i >= IDX_CONTROL {
+                break;
+            } else if i >= IDX_ROTOR {
+                match self.aerial.rotors.get(i - IDX_ROTOR) {
+                    Some(r) => (
+                        r.time_constant_s() > 0.0,
+                        p.rotors_rad_s[i - IDX_ROTOR],
+                        p.rotors_on,
+                    ),
+                    None => (false, 0.0, false),
+                }
+            } else {
+                let k = i - IDX_AUX;
+                match self.thrusters.get(k) {
+                    Some(t) => (t.time_constant_s() > 0.0, p.thrusters_v[k], p.wet),
+                    None => (false, 0.0, false),
+                }
+            };
+            let held = x[i].is_finite() && x[i].to_bits() != (-0.0f64).to_bits();
+            let settled = !lag || x[i].to_bits() == command.to_bits();
+            if (lag && read) || !held || !settled {
+                break;
+            }
+            n = i;
         }
         n
     }
@@ -880,14 +928,8 @@ impl<'v> Stepper<'v> {
             self.live = v.live_slots(&self.prepared);
             self.held = Some(*inputs);
         }
-        v.step_prepared(
-            tableau,
-            t,
-            h,
-            x,
-            (&self.prepared, self.live),
-            &mut self.scratch,
-        )
+        let live = v.live_at(&self.prepared, self.live, x);
+        v.step_prepared(tableau, t, h, x, (&self.prepared, live), &mut self.scratch)
     }
 
     /// [`Vehicle::step`]: the inputs at each stage, the surface poses kept while a deflection
@@ -909,7 +951,7 @@ impl<'v> Stepper<'v> {
         let p = &mut self.prepared;
         let mut next = tableau.step_into(t, h, x, |ts, xs, dx| {
             p.update(v, &inputs(ts, xs));
-            v.derivative_into(xs, p, dx);
+            v.derivative_into(xs, p, STATE_DIM, dx);
         });
         normalize_quaternion(&mut next);
         next
@@ -1245,8 +1287,8 @@ mod tests {
                         stale[i] = f64::NAN;
                     }
                     let (mut dx, mut dx_stale) = (StateVector::zeros(), StateVector::zeros());
-                    v.derivative_into(&x, &p, &mut dx);
-                    v.derivative_into(&stale, &p, &mut dx_stale);
+                    v.derivative_into(&x, &p, live, &mut dx);
+                    v.derivative_into(&stale, &p, live, &mut dx_stale);
                     let bits = |d: &StateVector| d.rows(0, live).map(f64::to_bits);
                     assert_eq!(
                         bits(&dx),
@@ -1256,6 +1298,50 @@ mod tests {
                     assert!(dx.rows(0, live).iter().all(|d| d.is_finite()));
                 }
             }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        #[test]
+        fn settled_lags_are_carried_over_bit_for_bit(
+            lagged_thruster in any::<bool>(),
+            medium in prop_oneof![Just(Medium::Water), Just(Medium::Air), Just(Medium::Blend)],
+            rotors_on in any::<bool>(),
+            commands in prop::array::uniform4(prop_oneof![Just(0.0), Just(-0.0), 0.0f64..700.0]),
+            volts in prop_oneof![Just(0.0), Just(-0.0), -16.0f64..16.0],
+            pick in prop::array::uniform5(0usize..6),
+            control in any::<bool>(),
+        ) {
+            // A Stepper leaves out the lag slots at the end of the state whose step adds only
+            // zeros (`Vehicle::live_at`): its step must equal the per-stage step, which updates
+            // every slot, bit for bit, whatever the lag states and whoever reads them.
+            let v = if lagged_thruster { acutus_with_lagged_thruster() } else { acutus() };
+            let mut u = Inputs { medium, rotors_on, ..Inputs::default() };
+            u.surfaces_rad[..3].copy_from_slice(&[0.2, -0.05, 0.1]);
+            u.thrusters_v[0] = volts;
+            u.rotors_rad_s[..4].copy_from_slice(&commands);
+            if control {
+                u.control_dot[3] = 0.25;
+            }
+            let mut x = crate::fixtures::cylinder_in_motion();
+            x[2] = if medium == Medium::Blend { 0.05 } else { 2.0 };
+            // A lag state at its command, just off it, or at the edges of the carry-over rule.
+            let states = |command: f64, k: usize| {
+                [command, command + 1e-9, 0.0, -0.0, f64::NAN, f64::INFINITY][pick[k]]
+            };
+            x[Vehicle::thruster_state_index(0)] = states(volts, 4);
+            for (k, &c) in commands.iter().enumerate() {
+                x[IDX_ROTOR + k] = states(c, k);
+            }
+            let rk4 = Method::Rk4.tableau();
+            let held = Stepper::new(&v).step_held(&rk4, 0.0, 0.01, &x, &u);
+            let fresh = v.step_held(&rk4, 0.0, 0.01, &x, &u);
+            let full = v.step(&rk4, 0.0, 0.01, &x, |_, _| u);
+            // Bit for bit, with every NaN one value (the paths may give NaNs of either sign).
+            let bits = |s: &StateVector| s.map(|a| if a.is_nan() { u64::MAX } else { a.to_bits() });
+            prop_assert_eq!(bits(&held), bits(&full), "{:?} against {:?}", held, full);
+            prop_assert_eq!(bits(&fresh), bits(&full));
         }
     }
 
