@@ -59,7 +59,10 @@ pub(crate) fn atan2_first_quadrant_lanes<T: Lanes>(y: T, x: T) -> T {
     let in_order = y.le(x);
     let (n, d) = (T::select(in_order, y, x), T::select(in_order, x, y));
     let far = n.gt(T::splat(TAN_PI_8) * d);
-    let u = T::select(far, n - d, n) / T::select(far, n + d, d);
+    // Both quotients, then the one of the case: the divisions start as soon as n and d are
+    // known, without waiting for the comparison (the arctangent is on the critical path of
+    // every derivative).
+    let u = T::select(far, (n - d) / (n + d), n / d);
     let s = u * u;
     let tail = u * (s * r_of(s));
     // result = c + sign (u + tail), with c = c_hi + c_lo the constant of the case:
@@ -71,7 +74,10 @@ pub(crate) fn atan2_first_quadrant_lanes<T: Lanes>(y: T, x: T) -> T {
     let c_hi = pick(0.0, PI_4_HI, PI_2_HI);
     let c_lo = pick(0.0, PI_4_LO, PI_2_LO);
     let sign = T::select(in_order, T::splat(1.0), T::splat(-1.0));
-    let phi = c_hi + sign * (u + (tail + sign * c_lo));
+    // c_hi + sign·z, as c_hi + z or c_hi - z (the same sums: z·(±1) is exact and
+    // a - z = a + (-z)), taken side by side instead of after a multiplication.
+    let z = u + (tail + sign * c_lo);
+    let phi = T::select(in_order, c_hi + z, c_hi - z);
     // atan2(0, 0) = 0, as the C library gives (the division above made NaN).
     T::select(d.eq(T::splat(0.0)), T::splat(0.0), phi)
 }
@@ -158,11 +164,14 @@ mod tests {
                 1 => Just(f64::MIN_POSITIVE / 8.0),
             ]),
         ) {
-            // The packed evaluation selects each lane's case as the scalar one branches.
+            // The packed evaluation selects each lane's case as the scalar one branches: the
+            // same bits, with every NaN one value (the compiler may order the scalar path's
+            // operations differently, and a NaN's sign follows the operand order).
             let [y0, x0, y1, x1] = a;
             let pair = atan2_first_quadrant_lanes(F64x2::new([y0, y1]), F64x2::new([x0, x1]));
             let scalar = [atan2_first_quadrant(y0, x0), atan2_first_quadrant(y1, x1)];
-            prop_assert_eq!(pair.to_array().map(f64::to_bits), scalar.map(f64::to_bits));
+            let bits = |v: [f64; 2]| v.map(|a| if a.is_nan() { u64::MAX } else { a.to_bits() });
+            prop_assert_eq!(bits(pair.to_array()), bits(scalar));
         }
 
         #[test]
