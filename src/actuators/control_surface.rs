@@ -658,25 +658,42 @@ pub(crate) struct PlanePair {
 }
 
 impl PlanePair {
-    /// Puts `surface` at `pose` in lane `l` (0 or 1), in water of density `rho` (kg/m³).
-    /// A surface without a plane frame ([`ControlSurface::is_in_plane`]) leaves the lane as
-    /// it was.
-    pub(crate) fn set(&mut self, l: usize, surface: &ControlSurface, pose: &SurfacePose, rho: f64) {
-        let Some(p) = &pose.plane else {
-            return;
+    /// The pair of `surfaces` (one or two, every one in-plane: [`ControlSurface::is_in_plane`])
+    /// at `poses`, in water of density `rho` (kg/m³); an empty lane holds zeros (a still
+    /// plate). Built whole, lane by lane from the poses: a lane written into a pair already in
+    /// memory would be read back by the derivative as part of a wider value, which stalls.
+    pub(crate) fn new(surfaces: &[ControlSurface], poses: &[SurfacePose], rho: f64) -> Self {
+        const STILL: PlaneFrame = PlaneFrame {
+            chord: [0.0; 3],
+            normal: [0.0; 3],
+            flow_c: [0.0; 3],
+            flow_n: [0.0; 3],
+            arm_c: [0.0; 3],
+            arm_n: [0.0; 3],
+            rotational: false,
         };
-        let f = &mut self.frame;
-        for i in 0..3 {
-            f.chord[i].set(l, p.chord[i]);
-            f.normal[i].set(l, p.normal[i]);
-            f.flow_c[i].set(l, p.flow_c[i]);
-            f.flow_n[i].set(l, p.flow_n[i]);
-            f.arm_c[i].set(l, p.arm_c[i]);
-            f.arm_n[i].set(l, p.arm_n[i]);
-        }
+        let frame = |l: usize| {
+            poses
+                .get(l)
+                .and_then(|p| p.plane.as_ref())
+                .unwrap_or(&STILL)
+        };
+        let (a, b) = (frame(0), frame(1));
+        let lanes = |x: &[f64; 3], y: &[f64; 3]| std::array::from_fn(|i| F64x2::new([x[i], y[i]]));
         let all = |b: bool| f64::from_bits(if b { u64::MAX } else { 0 });
-        f.rotational.set(l, all(p.rotational));
-        self.half_rho_a.set(l, 0.5 * rho * surface.area_m2);
+        let half_rho_a = |l: usize| surfaces.get(l).map_or(0.0, |s| 0.5 * rho * s.area_m2);
+        Self {
+            frame: PlaneFrame {
+                chord: lanes(&a.chord, &b.chord),
+                normal: lanes(&a.normal, &b.normal),
+                flow_c: lanes(&a.flow_c, &b.flow_c),
+                flow_n: lanes(&a.flow_n, &b.flow_n),
+                arm_c: lanes(&a.arm_c, &b.arm_c),
+                arm_n: lanes(&a.arm_n, &b.arm_n),
+                rotational: F64x2::new([all(a.rotational), all(b.rotational)]),
+            },
+            half_rho_a: F64x2::new([half_rho_a(0), half_rho_a(1)]),
+        }
     }
 
     /// τ += the wrench of each of `surfaces` at body velocity `v_b` (m/s) and rate `omega_b`
@@ -923,19 +940,22 @@ mod tests {
             // one-surface evaluation: the same operations in each lane.
             let mut pairs = [PlanePair::default(); MAX_SURFACES / 2];
             let mut surfaces = Vec::new();
+            let mut poses = Vec::new();
             let mut expected = Vector6::repeat(0.125);
             let (v, w) = (Vector3::from(v), Vector3::from(w));
-            for (k, &(angle, r_hinge, arm, area, rotational, delta)) in
-                setup.iter().take(n).enumerate()
-            {
+            for &(angle, r_hinge, arm, area, rotational, delta) in setup.iter().take(n) {
                 let h = Vector3::new(0.0, angle.cos(), angle.sin());
                 let s = plate(SurfaceKind::Flap, area, Vector3::zeros(), h, rotational)
                     .with_arm(Vector3::from(r_hinge), Vector3::from(arm), CpArm::Deflection);
                 prop_assert!(s.is_in_plane());
                 let pose = s.pose(delta, ControlSurface::sin_cos(delta));
-                pairs[k / 2].set(k % 2, &s, &pose, rho);
                 expected += s.wrench_posed(&pose, &v, &w, rho);
                 surfaces.push(s);
+                poses.push(pose);
+            }
+            for (k, pair) in pairs.iter_mut().enumerate().take(n.div_ceil(2)) {
+                let two = 2 * k..(2 * k + 2).min(n);
+                *pair = PlanePair::new(&surfaces[two.clone()], &poses[two], rho);
             }
             let mut tau = Vector6::repeat(0.125);
             PlanePair::add_wrenches(&pairs, &surfaces, &v, &w, &mut tau);

@@ -90,14 +90,6 @@ impl F64x2 {
     pub(crate) fn to_array(self) -> [f64; 2] {
         self.0.to_array()
     }
-
-    /// Lane `l` (0 or 1) set to `x`, the other kept.
-    #[inline(always)]
-    pub(crate) fn set(&mut self, l: usize, x: f64) {
-        let mut a = self.to_array();
-        a[l] = x;
-        *self = Self::new(a);
-    }
 }
 
 macro_rules! lane_wise {
@@ -213,9 +205,6 @@ mod tests {
             let f = flags(m);
             let picked = [if f[0] { a0 } else { b0 }, if f[1] { a1 } else { b1 }];
             prop_assert!(same(F64x2::select(m, a, b), picked));
-            let mut c = a;
-            c.set(1, b0);
-            prop_assert!(same(c, [a0, b0]));
         }
     }
 }

@@ -554,7 +554,11 @@ impl Vehicle {
     /// `dx`, which must hold zeros in the slots of absent actuator lags (never written) and
     /// may hold anything elsewhere (an earlier stage's derivative: every other slot below
     /// `live` is written at every call). Slots from `live` on are left as they are.
-    #[inline]
+    ///
+    /// Kept out of line: compiled once, in this crate, it is the same machine code for every
+    /// caller. Inlined into the runner, it was compiled to twice the size, with twice the
+    /// reloads from the stack.
+    #[inline(never)]
     fn derivative_into(&self, x: &StateVector, p: &Prepared, live: usize, dx: &mut StateVector) {
         let q = quaternion_of(x);
         let r_nb = rotation_from_wxyz(q);
@@ -1071,18 +1075,26 @@ impl Prepared {
                 if !in_plane {
                     self.pairs = None;
                 }
-                let mut pairs = in_plane.then(|| {
-                    self.pairs
-                        .get_or_insert_with(|| [PlanePair::default(); MAX_SURFACES / 2])
-                });
-                let rho = v.environment.water_density_kg_m3;
+                let mut changed = [false; MAX_SURFACES / 2];
                 for (k, s) in v.surfaces.iter().enumerate() {
                     let delta = s.clamp(u.surfaces_rad[k]);
                     let pose = &mut poses[k];
                     if !(had_poses && pose.delta_rad().to_bits() == delta.to_bits()) {
                         *pose = s.pose(delta, ControlSurface::sin_cos(delta));
-                        if let Some(pairs) = &mut pairs {
-                            pairs[k / 2].set(k % 2, s, pose, rho);
+                        changed[k / 2] = true;
+                    }
+                }
+                if in_plane {
+                    let rho = v.environment.water_density_kg_m3;
+                    let pairs = self
+                        .pairs
+                        .get_or_insert_with(|| [PlanePair::default(); MAX_SURFACES / 2]);
+                    let groups = v.surfaces.chunks(2).zip(poses.chunks(2));
+                    for ((pair, (surfaces, poses)), changed) in
+                        pairs.iter_mut().zip(groups).zip(changed)
+                    {
+                        if changed {
+                            *pair = PlanePair::new(surfaces, poses, rho);
                         }
                     }
                 }
