@@ -1,10 +1,7 @@
 //! A control surface (rudder or flap) as a flat plate with tabulated lift and drag
 //! coefficients: the paper's eq. (2)-(9) written in 3-D.
 
-use super::MAX_SURFACES;
-use crate::math::{
-    ColumnPair, F64x2, Lanes, Table, atan2_first_quadrant, atan2_first_quadrant_lanes,
-};
+use crate::math::{ColumnPair, Table, atan2_first_quadrant};
 use nalgebra::{Unit, Vector3, Vector6};
 use serde::Deserialize;
 
@@ -352,14 +349,6 @@ impl ControlSurface {
         self.loads_posed(&pose, v_b, omega_b, rho)
     }
 
-    /// Whether the in-plane evaluation applies at every deflection: the hinge normal to body
-    /// x and the centre of pressure turning with the plate (or not moving), so that
-    /// [`ControlSurface::pose`] gives a plane frame.
-    pub(crate) fn is_in_plane(&self) -> bool {
-        self.hinge.x == 0.0
-            && (self.arm_m == Vector3::zeros() || self.arm_rotation == CpArm::Deflection)
-    }
-
     /// The plate at deflection `delta_rad` (already clamped), given its
     /// `sin_cos = ControlSurface::sin_cos(delta_rad)`: chord ĉ = R(ĥ, δ) x̂_b, normal
     /// n̂ = ĥ × ĉ and, unless it follows the flow, the centre of pressure. These depend on δ
@@ -385,7 +374,7 @@ impl ControlSurface {
             }
         };
         // With the hinge normal to body x the chord stays in the section plane, and the flow
-        // can be resolved on (ĉ, n̂) directly (see `PlaneFrame`); the arm must not follow
+        // can be resolved on (ĉ, n̂) directly (see `section_flow`); the arm must not follow
         // the flow.
         let plane = match r_cp {
             Some(r) if self.hinge.x == 0.0 => {
@@ -394,15 +383,11 @@ impl ControlSurface {
                 } else {
                     (Vector3::zeros(), Vector3::zeros())
                 };
-                let a = |v: Vector3<f64>| [v.x, v.y, v.z];
                 Some(PlaneFrame {
-                    chord: a(chord),
-                    normal: a(normal),
-                    flow_c: a(flow.0),
-                    flow_n: a(flow.1),
-                    arm_c: a(r.cross(&chord)),
-                    arm_n: a(r.cross(&normal)),
-                    rotational: self.rotational_flow,
+                    flow_c: flow.0,
+                    flow_n: flow.1,
+                    arm_c: r.cross(&chord),
+                    arm_n: r.cross(&normal),
                 })
             }
             _ => None,
@@ -416,8 +401,9 @@ impl ControlSurface {
         }
     }
 
-    /// [`ControlSurface::loads`] with the plate's pose already known: the in-plane evaluation
-    /// ([`PlaneFrame`]) or, for any other surface, [`ControlSurface::loads_general`].
+    /// [`ControlSurface::loads`] with the plate's pose already known. Always inlined:
+    /// returned through memory, the vectors are written and read back in pieces of different
+    /// widths, which stalls the reads.
     #[inline(always)]
     fn loads_posed(
         &self,
@@ -426,21 +412,79 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> SurfaceLoads {
-        let Some(plane) = &pose.plane else {
-            return self.loads_general(pose, v_b, omega_b, rho);
-        };
-        let flow = plane.section_flow(v_b, omega_b);
-        let l = plane.loads(
-            &flow,
-            self.cd_cl.eval(flow.alpha_rad),
-            0.5 * rho * self.area_m2,
-        );
+        let flow = self.section_flow_posed(pose, v_b, omega_b);
+        self.loads_with_flow(pose, &flow, v_b, omega_b, rho)
+    }
+
+    /// The loads for a hinge normal to body x (every shipped surface), resolved on the chord
+    /// ĉ and the normal n̂ = ĥ × ĉ, which with ĥ make an orthonormal basis: the section flow is
+    /// v_p = v_c ĉ + v_n n̂ with v_c = v·ĉ, v_n = v·n̂, and ĥ × n̂ = -ĉ, so
+    ///
+    /// ```text
+    /// v_c = v_b·ĉ + ω·(r_cp,0 × ĉ),  v_n = v_b·n̂ + ω·(r_cp,0 × n̂)     (rotational flow)
+    /// V² = v_c² + v_n²,  α = atan2(|v_n|, |v_c|)
+    /// l̂ = σ (v_c n̂ - v_n ĉ) / V,  σ = -1 if v_c v_n > 0, else 1
+    /// F = f_c ĉ + f_n n̂,  f_c = -(F_d v_c + σ F_l v_n)/V,  f_n = (σ F_l v_c - F_d v_n)/V
+    ///   = -½ρAV (C_D v_c + σ C_L v_n),                       = ½ρAV (σ C_L v_c - C_D v_n)
+    /// r_cp × F = f_c (r_cp × ĉ) + f_n (r_cp × n̂)
+    /// ```
+    /// the same loads as [`ControlSurface::loads_general`] up to rounding, with the cross
+    /// products taken once per deflection (in the pose) instead of per evaluation. This first
+    /// half gives v_c, v_n and α; [`ControlSurface::loads_from_flow`] the loads from them.
+    #[inline(always)]
+    fn section_flow(
+        &self,
+        pose: &SurfacePose,
+        plane: &PlaneFrame,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+    ) -> SectionFlow {
+        let (chord, normal) = (&pose.chord, &pose.normal);
+        let mut vc = v_b.dot(chord);
+        let mut vn = v_b.dot(normal);
+        if self.rotational_flow {
+            vc += omega_b.dot(&plane.flow_c);
+            vn += omega_b.dot(&plane.flow_n);
+        }
+        // atan2(0, 0) = 0: a still plate gets α = 0, and no loads below.
+        let alpha_rad = atan2_first_quadrant(vn.abs(), vc.abs());
+        SectionFlow { vc, vn, alpha_rad }
+    }
+
+    /// The second half of the in-plane evaluation ([`ControlSurface::section_flow`]): the loads
+    /// from the section flow.
+    #[inline(always)]
+    fn loads_from_flow(
+        &self,
+        pose: &SurfacePose,
+        plane: &PlaneFrame,
+        flow: &SectionFlow,
+        rho: f64,
+    ) -> SurfaceLoads {
+        let SectionFlow { vc, vn, alpha_rad } = *flow;
+        let speed2 = vc * vc + vn * vn;
+        if speed2 == 0.0 {
+            return SurfaceLoads::default();
+        }
+        let speed = speed2.sqrt();
+        let (cd, cl) = self.cd_cl.eval(alpha_rad);
+        let half_rho_a = 0.5 * rho * self.area_m2;
+        let q = half_rho_a * speed2;
+        // F_d v_c / V = ½ρA V C_D v_c: the speed multiplies instead of dividing.
+        let scl = if vc * vn > 0.0 { -cl } else { cl };
+        let k = half_rho_a * speed;
+        let fc = -k * (cd * vc + scl * vn);
+        let fn_ = k * (scl * vc - cd * vn);
+        let (drag, lift) = (q * cd, q * cl);
+        let (chord, normal) = (&pose.chord, &pose.normal);
+        let f = chord * fc + normal * fn_;
+        let m = plane.arm_c * fc + plane.arm_n * fn_;
         SurfaceLoads {
-            speed_m_s: l.speed,
-            alpha_rad: l.alpha,
-            drag_n: l.drag,
-            lift_n: l.lift,
-            wrench: Vector6::from(l.wrench),
+            speed_m_s: speed,
+            alpha_rad,
+            drag_n: drag,
+            lift_n: lift,
+            wrench: Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z),
         }
     }
 
@@ -526,8 +570,73 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
         rho: f64,
     ) -> Vector6<f64> {
-        self.loads_posed(pose, v_b, omega_b, rho).wrench
+        let flow = self.section_flow_posed(pose, v_b, omega_b);
+        self.wrench_with_flow(pose, &flow, v_b, omega_b, rho)
     }
+
+    /// The section flow and angle of attack of a surface at `pose`, for
+    /// [`ControlSurface::wrench_with_flow`]: the hot loop's first pass. A surface whose hinge
+    /// is not normal to body x (or whose arm follows the flow) is evaluated whole in the second
+    /// pass, and gets zeros here.
+    ///
+    /// The pass exists for speed. The arctangent is a chain of about 80 cycles of dependent
+    /// operations (a division, then a polynomial). When each surface was evaluated whole, one
+    /// after another, the processor ran the three surfaces' chains mostly in turn. Taking
+    /// every angle first lets them run side by side: 0.80-0.82 of the underwater step's time,
+    /// with the same operations.
+    #[inline(always)]
+    pub(crate) fn section_flow_posed(
+        &self,
+        pose: &SurfacePose,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+    ) -> SectionFlow {
+        match &pose.plane {
+            Some(plane) => self.section_flow(pose, plane, v_b, omega_b),
+            None => SectionFlow::default(),
+        }
+    }
+
+    /// [`ControlSurface::wrench_posed`] with the section flow from
+    /// [`ControlSurface::section_flow_posed`] at the same pose, body velocity and rate: the hot
+    /// loop's second pass.
+    #[inline(always)]
+    pub(crate) fn wrench_with_flow(
+        &self,
+        pose: &SurfacePose,
+        flow: &SectionFlow,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> Vector6<f64> {
+        self.loads_with_flow(pose, flow, v_b, omega_b, rho).wrench
+    }
+
+    /// The loads at `pose` given its section flow from [`ControlSurface::section_flow_posed`]:
+    /// the in-plane second half, or the general evaluation for any other surface.
+    #[inline(always)]
+    fn loads_with_flow(
+        &self,
+        pose: &SurfacePose,
+        flow: &SectionFlow,
+        v_b: &Vector3<f64>,
+        omega_b: &Vector3<f64>,
+        rho: f64,
+    ) -> SurfaceLoads {
+        match &pose.plane {
+            Some(plane) => self.loads_from_flow(pose, plane, flow, rho),
+            None => self.loads_general(pose, v_b, omega_b, rho),
+        }
+    }
+}
+
+/// The flow over an in-plane surface, resolved on its chord and normal: v_c, v_n (m/s) and the
+/// angle of attack α = atan2(|v_n|, |v_c|) (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct SectionFlow {
+    vc: f64,
+    vn: f64,
+    alpha_rad: f64,
 }
 
 /// A control surface at one deflection: what [`ControlSurface::pose`] computes from δ alone.
@@ -542,208 +651,15 @@ pub(crate) struct SurfacePose {
     plane: Option<PlaneFrame>,
 }
 
-/// The in-plane evaluation, for a hinge normal to body x (every shipped surface) with the
-/// centre of pressure known at the pose: the loads resolved on the chord ĉ and the normal
-/// n̂ = ĥ × ĉ, which with ĥ make an orthonormal basis. The section flow is
-/// v_p = v_c ĉ + v_n n̂ with v_c = v·ĉ, v_n = v·n̂, and ĥ × n̂ = -ĉ, so
-///
-/// ```text
-/// v_c = v_b·ĉ + ω·(r_cp,0 × ĉ),  v_n = v_b·n̂ + ω·(r_cp,0 × n̂)     (rotational flow)
-/// V² = v_c² + v_n²,  α = atan2(|v_n|, |v_c|)
-/// l̂ = σ (v_c n̂ - v_n ĉ) / V,  σ = -1 if v_c v_n > 0, else 1
-/// F = f_c ĉ + f_n n̂,  f_c = -(F_d v_c + σ F_l v_n)/V,  f_n = (σ F_l v_c - F_d v_n)/V
-///   = -½ρAV (C_D v_c + σ C_L v_n),                       = ½ρAV (σ C_L v_c - C_D v_n)
-/// r_cp × F = f_c (r_cp × ĉ) + f_n (r_cp × n̂)
-/// ```
-/// the same loads as [`ControlSurface::loads_general`] up to rounding, with the cross
-/// products taken once per deflection (in the pose) instead of per evaluation: r_cp,0 (the
-/// nominal centre of pressure, for the rotational flow) and r_cp (at this deflection, for the
-/// moment), each crossed with ĉ and n̂; {b}, m.
-///
-/// Written once for one surface (`T = f64`) and for a pair side by side (`T = F64x2`, see
-/// [`PlanePair`]), with the same operations in the same order in every lane.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct PlaneFrame<T: Lanes = f64> {
-    chord: [T; 3],
-    normal: [T; 3],
-    // Zeros without rotational flow.
-    flow_c: [T; 3],
-    flow_n: [T; 3],
-    arm_c: [T; 3],
-    arm_n: [T; 3],
-    rotational: T::Mask,
-}
-
-/// The flow over an in-plane surface (or a pair, lane by lane), resolved on its chord and
-/// normal: v_c, v_n (m/s) and the angle of attack α = atan2(|v_n|, |v_c|) (rad).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct SectionFlow<T> {
-    vc: T,
-    vn: T,
-    alpha_rad: T,
-}
-
-/// What [`PlaneFrame::loads`] gives: V (m/s), α (rad), F_d and F_l (N), and the wrench
-/// [F; r_cp × F] in {b} (N, N·m); all zeros for a still plate (V = 0).
+/// The cross products of the in-plane evaluation: the nominal centre of pressure (for the
+/// rotational flow) and the centre of pressure at this deflection (for the moment), each
+/// crossed with the chord and the normal, {b}, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct PlaneLoads<T> {
-    speed: T,
-    alpha: T,
-    drag: T,
-    lift: T,
-    wrench: [T; 6],
-}
-
-impl<T: Lanes> PlaneFrame<T> {
-    /// The first half: v_c, v_n and α at body velocity `v_b` (m/s) and rate `omega_b`
-    /// (rad/s). Dot products are summed as nalgebra sums a three-vector's: (x + y) + z.
-    #[inline(always)]
-    fn section_flow(&self, v_b: &Vector3<f64>, omega_b: &Vector3<f64>) -> SectionFlow<T> {
-        let dot = |v: &Vector3<f64>, a: &[T; 3]| {
-            (T::splat(v.x) * a[0] + T::splat(v.y) * a[1]) + T::splat(v.z) * a[2]
-        };
-        let (vc, vn) = (dot(v_b, &self.chord), dot(v_b, &self.normal));
-        let vc = T::select(self.rotational, vc + dot(omega_b, &self.flow_c), vc);
-        let vn = T::select(self.rotational, vn + dot(omega_b, &self.flow_n), vn);
-        // atan2(0, 0) = 0: a still plate gets α = 0, and no loads below.
-        let alpha_rad = atan2_first_quadrant_lanes(vn.abs(), vc.abs());
-        SectionFlow { vc, vn, alpha_rad }
-    }
-
-    /// The second half: the loads from the section flow, the coefficients (C_D, C_L) at its
-    /// angle of attack and ½ρA (kg/m).
-    #[inline(always)]
-    fn loads(&self, flow: &SectionFlow<T>, (cd, cl): (T, T), half_rho_a: T) -> PlaneLoads<T> {
-        let SectionFlow { vc, vn, alpha_rad } = *flow;
-        let zero = T::splat(0.0);
-        let speed2 = vc * vc + vn * vn;
-        let still = speed2.eq(zero);
-        let speed = speed2.sqrt();
-        let q = half_rho_a * speed2;
-        // F_d v_c / V = ½ρA V C_D v_c: the speed multiplies instead of dividing.
-        let scl = T::select((vc * vn).gt(zero), -cl, cl);
-        let k = half_rho_a * speed;
-        let fc = -k * (cd * vc + scl * vn);
-        let fn_ = k * (scl * vc - cd * vn);
-        let live = |x: T| T::select(still, zero, x);
-        let sum = |c: &[T; 3], n: &[T; 3], i: usize| live(c[i] * fc + n[i] * fn_);
-        let (c, n) = (&self.chord, &self.normal);
-        let (ac, an) = (&self.arm_c, &self.arm_n);
-        PlaneLoads {
-            speed: live(speed),
-            alpha: live(alpha_rad),
-            drag: live(q * cd),
-            lift: live(q * cl),
-            wrench: [
-                sum(c, n, 0),
-                sum(c, n, 1),
-                sum(c, n, 2),
-                sum(ac, an, 0),
-                sum(ac, an, 1),
-                sum(ac, an, 2),
-            ],
-        }
-    }
-}
-
-/// Two in-plane surfaces at their poses, side by side ([`PlaneFrame`] with `T = F64x2`): the
-/// underwater derivative's surface loads in packed arithmetic, bit for bit those of
-/// [`ControlSurface::wrench_posed`] for each surface. The angle of attack is a chain of about
-/// 80 cycles of dependent operations (a division, then a polynomial); a pair takes one chain
-/// for two surfaces, and every other operation one packed instruction for two.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct PlanePair {
-    frame: PlaneFrame<F64x2>,
-    half_rho_a: F64x2,
-}
-
-impl PlanePair {
-    /// The pair of `surfaces` (one or two, every one in-plane: [`ControlSurface::is_in_plane`])
-    /// at `poses`, in water of density `rho` (kg/m³); an empty lane holds zeros (a still
-    /// plate). Built whole, lane by lane from the poses: a lane written into a pair already in
-    /// memory would be read back by the derivative as part of a wider value, which stalls.
-    pub(crate) fn new(surfaces: &[ControlSurface], poses: &[SurfacePose], rho: f64) -> Self {
-        const STILL: PlaneFrame = PlaneFrame {
-            chord: [0.0; 3],
-            normal: [0.0; 3],
-            flow_c: [0.0; 3],
-            flow_n: [0.0; 3],
-            arm_c: [0.0; 3],
-            arm_n: [0.0; 3],
-            rotational: false,
-        };
-        let frame = |l: usize| {
-            poses
-                .get(l)
-                .and_then(|p| p.plane.as_ref())
-                .unwrap_or(&STILL)
-        };
-        let (a, b) = (frame(0), frame(1));
-        let lanes = |x: &[f64; 3], y: &[f64; 3]| std::array::from_fn(|i| F64x2::new([x[i], y[i]]));
-        let all = |b: bool| f64::from_bits(if b { u64::MAX } else { 0 });
-        let half_rho_a = |l: usize| surfaces.get(l).map_or(0.0, |s| 0.5 * rho * s.area_m2);
-        Self {
-            frame: PlaneFrame {
-                chord: lanes(&a.chord, &b.chord),
-                normal: lanes(&a.normal, &b.normal),
-                flow_c: lanes(&a.flow_c, &b.flow_c),
-                flow_n: lanes(&a.flow_n, &b.flow_n),
-                arm_c: lanes(&a.arm_c, &b.arm_c),
-                arm_n: lanes(&a.arm_n, &b.arm_n),
-                rotational: F64x2::new([all(a.rotational), all(b.rotational)]),
-            },
-            half_rho_a: F64x2::new([half_rho_a(0), half_rho_a(1)]),
-        }
-    }
-
-    /// τ += the wrench of each of `surfaces` at body velocity `v_b` (m/s) and rate `omega_b`
-    /// (rad/s), in their order, with surfaces 2k and 2k + 1 in lanes 0 and 1 of `pairs[k]`.
-    ///
-    /// Every pair's angles of attack first, then the coefficients, then the loads: the
-    /// arctangent is a chain of about 80 cycles of dependent operations (a division, then a
-    /// polynomial), and pairs evaluated whole one after another ran their chains mostly in
-    /// turn.
-    #[inline(always)]
-    pub(crate) fn add_wrenches(
-        pairs: &[PlanePair; MAX_SURFACES / 2],
-        surfaces: &[ControlSurface],
-        v_b: &Vector3<f64>,
-        omega_b: &Vector3<f64>,
-        tau: &mut Vector6<f64>,
-    ) {
-        let n = surfaces.len().div_ceil(2).min(pairs.len());
-        let pairs = &pairs[..n];
-        let mut flows = [SectionFlow::<F64x2>::default(); MAX_SURFACES / 2];
-        for (flow, pair) in flows.iter_mut().zip(pairs) {
-            *flow = pair.frame.section_flow(v_b, omega_b);
-        }
-        let mut coefficients = [(F64x2::default(), F64x2::default()); MAX_SURFACES / 2];
-        for ((c, flow), two) in coefficients.iter_mut().zip(&flows).zip(surfaces.chunks(2)) {
-            let alpha = flow.alpha_rad.to_array();
-            let (mut cd, mut cl) = ([0.0; 2], [0.0; 2]);
-            for (l, s) in two.iter().enumerate() {
-                (cd[l], cl[l]) = s.cd_cl.eval(alpha[l]);
-            }
-            *c = (F64x2::new(cd), F64x2::new(cl));
-        }
-        for (((pair, flow), c), two) in pairs
-            .iter()
-            .zip(&flows)
-            .zip(&coefficients)
-            .zip(surfaces.chunks(2))
-        {
-            let w = pair
-                .frame
-                .loads(flow, *c, pair.half_rho_a)
-                .wrench
-                .map(F64x2::to_array);
-            for l in 0..two.len() {
-                for (t, w) in tau.iter_mut().zip(&w) {
-                    *t += w[l];
-                }
-            }
-        }
-    }
+struct PlaneFrame {
+    flow_c: Vector3<f64>,
+    flow_n: Vector3<f64>,
+    arm_c: Vector3<f64>,
+    arm_n: Vector3<f64>,
 }
 
 impl SurfacePose {
@@ -914,53 +830,6 @@ mod tests {
             let load = general.drag_n.abs().max(general.lift_n.abs()).max(1e-9);
             prop_assert!((fast.drag_n - general.drag_n).abs() <= 1e-12 * load);
             prop_assert!((fast.lift_n - general.lift_n).abs() <= 1e-12 * load);
-        }
-    }
-
-    /// A body velocity or rate component: random, or a value at the edges of the evaluation
-    /// (a still plate, a signed zero, a flow along an axis).
-    fn component(range: f64) -> impl Strategy<Value = f64> {
-        prop_oneof![4 => -range..range, 1 => Just(0.0), 1 => Just(-0.0), 1 => Just(range)]
-    }
-
-    proptest! {
-        #[test]
-        fn pairs_give_each_surfaces_wrench_bit_for_bit(
-            n in 1usize..=MAX_SURFACES,
-            setup in prop::collection::vec(
-                (-3.2f64..3.2, prop::array::uniform3(-0.5f64..0.5),
-                 prop::array::uniform3(-0.1f64..0.1), 0.001f64..0.05, any::<bool>(),
-                 prop_oneof![Just(0.0), Just(-0.0), -1.0f64..1.0]),
-                MAX_SURFACES),
-            v in prop::array::uniform3(component(3.0)),
-            w in prop::array::uniform3(component(1.0)),
-            rho in 990.0f64..1030.0,
-        ) {
-            // Surfaces in lanes side by side give the wrenches, and their sum in order, of the
-            // one-surface evaluation: the same operations in each lane.
-            let mut pairs = [PlanePair::default(); MAX_SURFACES / 2];
-            let mut surfaces = Vec::new();
-            let mut poses = Vec::new();
-            let mut expected = Vector6::repeat(0.125);
-            let (v, w) = (Vector3::from(v), Vector3::from(w));
-            for &(angle, r_hinge, arm, area, rotational, delta) in setup.iter().take(n) {
-                let h = Vector3::new(0.0, angle.cos(), angle.sin());
-                let s = plate(SurfaceKind::Flap, area, Vector3::zeros(), h, rotational)
-                    .with_arm(Vector3::from(r_hinge), Vector3::from(arm), CpArm::Deflection);
-                prop_assert!(s.is_in_plane());
-                let pose = s.pose(delta, ControlSurface::sin_cos(delta));
-                expected += s.wrench_posed(&pose, &v, &w, rho);
-                surfaces.push(s);
-                poses.push(pose);
-            }
-            for (k, pair) in pairs.iter_mut().enumerate().take(n.div_ceil(2)) {
-                let two = 2 * k..(2 * k + 2).min(n);
-                *pair = PlanePair::new(&surfaces[two.clone()], &poses[two], rho);
-            }
-            let mut tau = Vector6::repeat(0.125);
-            PlanePair::add_wrenches(&pairs, &surfaces, &v, &w, &mut tau);
-            prop_assert_eq!(tau.map(f64::to_bits), expected.map(f64::to_bits),
-                "{:?} against {:?}", tau, expected);
         }
     }
 

@@ -5,8 +5,6 @@
 //! were the largest single cost of the underwater step. The angle of attack needs only the
 //! first quadrant, which one division and one polynomial cover.
 
-use super::lanes::Lanes;
-
 /// tan(π/8): where the reduction switches from atan(n/d) to π/4 + atan((n - d)/(n + d)).
 const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
 /// π/4 as a double and the remainder π/4 - PI_4_HI.
@@ -48,47 +46,31 @@ const R: [f64; 11] = [
 /// with atan(u) = u + u s R(s), s = u², a polynomial of degree 10 in s (Estrin's scheme).
 #[inline]
 pub fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
-    atan2_first_quadrant_lanes(y, x)
-}
-
-/// [`atan2_first_quadrant`] lane by lane ([`Lanes`]): every case is worked out and the
-/// result selected, without branches, so that a pair of angles takes packed instructions.
-#[inline(always)]
-pub(crate) fn atan2_first_quadrant_lanes<T: Lanes>(y: T, x: T) -> T {
-    // Not swapped where y ≤ x; swapped elsewhere, NaN included (so that NaN reaches d).
-    let in_order = y.le(x);
-    let (n, d) = (T::select(in_order, y, x), T::select(in_order, x, y));
-    let far = n.gt(T::splat(TAN_PI_8) * d);
-    // Both quotients, then the one of the case: the divisions start as soon as n and d are
-    // known, without waiting for the comparison (the arctangent is on the critical path of
-    // every derivative).
-    let u = T::select(far, (n - d) / (n + d), n / d);
+    let (n, d, swapped) = if y <= x { (y, x, false) } else { (x, y, true) };
+    if d == 0.0 {
+        return 0.0;
+    }
+    let far = n > TAN_PI_8 * d;
+    let u = if far { (n - d) / (n + d) } else { n / d };
     let s = u * u;
     let tail = u * (s * r_of(s));
-    // result = c + sign (u + tail), with c = c_hi + c_lo the constant of the case:
-    // (0, 1) near the x axis, (π/4, ±1) near the diagonal, (π/2, -1) near the y axis.
-    let pick = |near_x: f64, diagonal: f64, near_y: f64| {
-        let off_diagonal = T::select(in_order, T::splat(near_x), T::splat(near_y));
-        T::select(far, T::splat(diagonal), off_diagonal)
+    // result = c + sign (u + tail), with c = c_hi + c_lo the constant of the case.
+    let (c_hi, c_lo, sign) = match (swapped, far) {
+        (false, false) => (0.0, 0.0, 1.0),
+        (false, true) => (PI_4_HI, PI_4_LO, 1.0),
+        (true, false) => (PI_2_HI, PI_2_LO, -1.0),
+        (true, true) => (PI_4_HI, PI_4_LO, -1.0),
     };
-    let c_hi = pick(0.0, PI_4_HI, PI_2_HI);
-    let c_lo = pick(0.0, PI_4_LO, PI_2_LO);
-    let sign = T::select(in_order, T::splat(1.0), T::splat(-1.0));
-    // c_hi + sign·z, as c_hi + z or c_hi - z (the same sums: z·(±1) is exact and
-    // a - z = a + (-z)), taken side by side instead of after a multiplication.
-    let z = u + (tail + sign * c_lo);
-    let phi = T::select(in_order, c_hi + z, c_hi - z);
-    // atan2(0, 0) = 0, as the C library gives (the division above made NaN).
-    T::select(d.eq(T::splat(0.0)), T::splat(0.0), phi)
+    c_hi + sign * (u + (tail + sign * c_lo))
 }
 
 /// R(s) by Estrin's scheme: pairs, then pairs of pairs with s², s⁴, s⁸. The same polynomial
 /// as Horner's rule with a third of its chain of dependent operations (the angle of attack sits
 /// on the critical path of every derivative).
 #[inline(always)]
-fn r_of<T: Lanes>(s: T) -> T {
-    // c(i) is the coefficient of s^i.
-    let c = |i: usize| T::splat(R[10 - i]);
+fn r_of(s: f64) -> f64 {
+    // c[i] is the coefficient of s^i.
+    let c = |i: usize| R[10 - i];
     let s2 = s * s;
     let s4 = s2 * s2;
     let s8 = s4 * s4;
@@ -101,7 +83,6 @@ fn r_of<T: Lanes>(s: T) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::F64x2;
     use proptest::prelude::*;
 
     /// Distance in units in the last place between two non-negative finite doubles.
@@ -154,26 +135,6 @@ mod tests {
     }
 
     proptest! {
-        #[test]
-        fn a_pair_of_angles_is_two_scalar_angles(
-            a in prop::array::uniform4(prop_oneof![
-                4 => 0.0f64..1e3,
-                1 => Just(0.0),
-                1 => Just(f64::NAN),
-                1 => Just(f64::INFINITY),
-                1 => Just(f64::MIN_POSITIVE / 8.0),
-            ]),
-        ) {
-            // The packed evaluation selects each lane's case as the scalar one branches: the
-            // same bits, with every NaN one value (the compiler may order the scalar path's
-            // operations differently, and a NaN's sign follows the operand order).
-            let [y0, x0, y1, x1] = a;
-            let pair = atan2_first_quadrant_lanes(F64x2::new([y0, y1]), F64x2::new([x0, x1]));
-            let scalar = [atan2_first_quadrant(y0, x0), atan2_first_quadrant(y1, x1)];
-            let bits = |v: [f64; 2]| v.map(|a| if a.is_nan() { u64::MAX } else { a.to_bits() });
-            prop_assert_eq!(bits(pair.to_array()), bits(scalar));
-        }
-
         #[test]
         fn random_points_within_two_ulp(y in 0.0f64..1e3, x in 0.0f64..1e3, scale in -30i32..30) {
             let k = 2f64.powi(scale);

@@ -7,13 +7,10 @@
 //! sequence: `R_nb = R_z(ψ) R_y(θ) R_x(φ)`.
 
 mod angle;
-mod lanes;
 mod rotation;
 mod table;
 
 pub use angle::atan2_first_quadrant;
-pub(crate) use angle::atan2_first_quadrant_lanes;
-pub(crate) use lanes::{F64x2, Lanes};
 
 pub use rotation::{Attitude, EulerZyx, j_euler, j_quaternion, quaternion_rate, ssa, t_euler};
 pub(crate) use rotation::{down_in_body, quaternion_derivative, rotation_from_wxyz};

@@ -10,7 +10,7 @@ pub use state::{
 pub(crate) use state::{nu_of, quaternion_of};
 
 use crate::actuators::{
-    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, PlanePair, Rotor, SurfacePose,
+    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, SectionFlow, SurfacePose,
     Thruster,
 };
 use crate::hydro::{AddedMass, Damping, Restoring};
@@ -554,11 +554,7 @@ impl Vehicle {
     /// `dx`, which must hold zeros in the slots of absent actuator lags (never written) and
     /// may hold anything elsewhere (an earlier stage's derivative: every other slot below
     /// `live` is written at every call). Slots from `live` on are left as they are.
-    ///
-    /// Kept out of line: compiled once, in this crate, it is the same machine code for every
-    /// caller. Inlined into the runner, it was compiled to twice the size, with twice the
-    /// reloads from the stack.
-    #[inline(never)]
+    #[inline]
     fn derivative_into(&self, x: &StateVector, p: &Prepared, live: usize, dx: &mut StateVector) {
         let q = quaternion_of(x);
         let r_nb = rotation_from_wxyz(q);
@@ -568,11 +564,15 @@ impl Vehicle {
         match p.medium {
             Medium::Water => {
                 let rho = self.environment.water_density_kg_m3;
-                if let Some(pairs) = &p.pairs {
-                    PlanePair::add_wrenches(pairs, &self.surfaces, &v_b, &omega_b, &mut tau);
-                } else if let Some(poses) = &p.surfaces {
-                    for (s, pose) in self.surfaces.iter().zip(poses) {
-                        tau += s.wrench_posed(pose, &v_b, &omega_b, rho);
+                if let Some(poses) = &p.surfaces {
+                    // Every angle of attack first, then the loads: see
+                    // `ControlSurface::section_flow_posed`.
+                    let mut flows = [SectionFlow::default(); MAX_SURFACES];
+                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&mut flows) {
+                        *flow = s.section_flow_posed(pose, &v_b, &omega_b);
+                    }
+                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&flows) {
+                        tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
                     }
                 }
                 for (k, t) in self.thrusters.iter().enumerate() {
@@ -1017,8 +1017,6 @@ struct Prepared {
     // Some for a vehicle with surfaces once prepared wet: none to fill (1.7 kB) in air or for
     // a vehicle without surfaces.
     surfaces: Option<[SurfacePose; MAX_SURFACES]>,
-    // The same poses two by two, when every surface is in-plane.
-    pairs: Option<[PlanePair; MAX_SURFACES / 2]>,
     thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
     thrusters_v: [f64; MAX_THRUSTERS],
     rotors_rad_s: [f64; MAX_ROTORS],
@@ -1037,7 +1035,6 @@ impl Prepared {
             wrench_n: Vector6::zeros(),
             wet: false,
             surfaces: None,
-            pairs: None,
             thruster_wrench: [Vector6::zeros(); MAX_THRUSTERS],
             thrusters_v: [0.0; MAX_THRUSTERS],
             rotors_rad_s: [0.0; MAX_ROTORS],
@@ -1065,37 +1062,15 @@ impl Prepared {
         }
         if self.wet {
             if !v.surfaces.is_empty() {
-                // The pairs hold the same poses, when every surface is in-plane.
-                let in_plane = v.surfaces.iter().all(ControlSurface::is_in_plane);
-                let had_poses =
-                    had_poses && self.surfaces.is_some() && self.pairs.is_some() == in_plane;
+                let had_poses = had_poses && self.surfaces.is_some();
                 let poses = self
                     .surfaces
                     .get_or_insert_with(|| [SurfacePose::default(); MAX_SURFACES]);
-                if !in_plane {
-                    self.pairs = None;
-                }
-                let mut changed = [false; MAX_SURFACES / 2];
                 for (k, s) in v.surfaces.iter().enumerate() {
                     let delta = s.clamp(u.surfaces_rad[k]);
                     let pose = &mut poses[k];
                     if !(had_poses && pose.delta_rad().to_bits() == delta.to_bits()) {
                         *pose = s.pose(delta, ControlSurface::sin_cos(delta));
-                        changed[k / 2] = true;
-                    }
-                }
-                if in_plane {
-                    let rho = v.environment.water_density_kg_m3;
-                    let pairs = self
-                        .pairs
-                        .get_or_insert_with(|| [PlanePair::default(); MAX_SURFACES / 2]);
-                    let groups = v.surfaces.chunks(2).zip(poses.chunks(2));
-                    for ((pair, (surfaces, poses)), changed) in
-                        pairs.iter_mut().zip(groups).zip(changed)
-                    {
-                        if changed {
-                            *pair = PlanePair::new(surfaces, poses, rho);
-                        }
                     }
                 }
             }
