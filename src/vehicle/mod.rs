@@ -653,10 +653,10 @@ impl Vehicle {
     /// scenarios' default): the commands are clamped, the surface poses and the wrench of each
     /// thruster without a lag are computed once, and the integrator updates only the state slots
     /// whose derivative can be nonzero (the rigid body, the actuator lags present and not
-    /// settled at their commands, the controller slots with a nonzero `control_dot`). The result equals
-    /// `self.step(tableau, t, h, x, |_, _| *inputs)` (the unused slots are carried over
-    /// unchanged, where the full update adds zeros). A [`Stepper`] does the same and keeps
-    /// what it prepared for the next step while the inputs do not change.
+    /// settled at their commands, the controller slots with a nonzero `control_dot`). The
+    /// result equals `self.step(tableau, t, h, x, |_, _| *inputs)` (the unused slots are
+    /// carried over unchanged, where the full update adds zeros). A [`Stepper`] does the same
+    /// and keeps what it prepared for the next step while the inputs do not change.
     #[inline]
     pub fn step_held(
         &self,
