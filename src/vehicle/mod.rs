@@ -733,11 +733,10 @@ impl Vehicle {
     #[inline]
     fn live_at(&self, p: &Prepared, live: usize, x: &StateVector) -> usize {
         let mut n = live;
-        while n > IDX_AUX {
+        // Only the lag slots can be left out: a live controller slot ends the search at once.
+        while n > IDX_AUX && n <= IDX_CONTROL {
             let i = n - 1;
-            let (lag, command, read) = if i >= IDX_CONTROL {
-                break;
-            } else if i >= IDX_ROTOR {
+            let (lag, command, read) = if i >= IDX_ROTOR {
                 match self.aerial.rotors.get(i - IDX_ROTOR) {
                     Some(r) => (
                         r.time_constant_s() > 0.0,
