@@ -668,7 +668,8 @@ impl Vehicle {
     ) -> StateVector {
         let mut p = Prepared::empty();
         p.update(self, inputs);
-        let live = self.live_at(&p, self.live_slots(&p), x);
+        // The rule slot by slot, for as far as the search goes: no `Live` to build.
+        let live = carried_from(self.live_slots(&p), x, |j| self.carry(&p, j));
         self.step_prepared(tableau, t, h, x, (&p, live), &mut ChainScratch::zeros())
     }
 
@@ -720,8 +721,18 @@ impl Vehicle {
         n
     }
 
-    /// `live` (from [`Vehicle::live_slots`]) less the actuator-lag slots at its end that the
-    /// step from `x` leaves unchanged: the step carries them over instead of adding zeros.
+    /// The live slots with inputs `p` ([`Vehicle::live_slots`]) and the rule by which each
+    /// actuator-lag slot at their end is carried over instead of stepped ([`Vehicle::carry`]).
+    #[inline]
+    fn live(&self, p: &Prepared) -> Live {
+        Live {
+            slots: self.live_slots(p),
+            carry: std::array::from_fn(|j| self.carry(p, j)),
+            last: None,
+        }
+    }
+
+    /// When the step with inputs `p` can leave actuator-lag slot `IDX_AUX + j` as it is.
     ///
     /// A lag state equal to its clamped command, bit for bit, finite and not −0, has the
     /// derivative (u - x)/T = +0 at every stage, so every stage state and the result hold the
@@ -731,35 +742,28 @@ impl Vehicle {
     /// rotor wrench when the rotors act. Underwater with the rotors stopped (the usual case)
     /// this leaves the rigid body alone: 13 slots instead of 21 for the reference vehicle.
     #[inline]
-    fn live_at(&self, p: &Prepared, live: usize, x: &StateVector) -> usize {
-        let mut n = live;
-        // Only the lag slots can be left out: a live controller slot ends the search at once.
-        while n > IDX_AUX && n <= IDX_CONTROL {
-            let i = n - 1;
-            let (lag, command, read) = if i >= IDX_ROTOR {
-                match self.aerial.rotors.get(i - IDX_ROTOR) {
-                    Some(r) => (
-                        r.time_constant_s() > 0.0,
-                        p.rotors_rad_s[i - IDX_ROTOR],
-                        p.rotors_on,
-                    ),
-                    None => (false, 0.0, false),
-                }
-            } else {
-                let k = i - IDX_AUX;
-                match self.thrusters.get(k) {
-                    Some(t) => (t.time_constant_s() > 0.0, p.thrusters_v[k], p.wet),
-                    None => (false, 0.0, false),
-                }
-            };
-            let held = x[i].is_finite() && x[i].to_bits() != (-0.0f64).to_bits();
-            let settled = !lag || x[i].to_bits() == command.to_bits();
-            if (lag && read) || !held || !settled {
-                break;
+    fn carry(&self, p: &Prepared, j: usize) -> Carry {
+        let i = IDX_AUX + j;
+        let (lag, command, read) = if i >= IDX_ROTOR {
+            match self.aerial.rotors.get(i - IDX_ROTOR) {
+                Some(r) => (
+                    r.time_constant_s() > 0.0,
+                    p.rotors_rad_s[i - IDX_ROTOR],
+                    p.rotors_on,
+                ),
+                None => (false, 0.0, false),
             }
-            n = i;
+        } else {
+            match self.thrusters.get(j) {
+                Some(t) => (t.time_constant_s() > 0.0, p.thrusters_v[j], p.wet),
+                None => (false, 0.0, false),
+            }
+        };
+        match (lag, read) {
+            (false, _) => Carry::Held,
+            (true, false) if held(command) => Carry::At(command.to_bits()),
+            _ => Carry::Never,
         }
-        n
     }
 
     /// Kinetic energy of the body and the entrained fluid, ½ νᵀ M ν, J (Fossen 2021, eq. 6.3).
@@ -888,7 +892,7 @@ pub struct Stepper<'v> {
     // The held inputs `prepared` and `live` were made from (None: nothing prepared, or the
     // last step went through the per-stage path).
     held: Option<Inputs>,
-    live: usize,
+    live: Live,
     // The integrator's stage slot and stage state, kept from step to step.
     scratch: ChainScratch<STATE_DIM>,
 }
@@ -900,7 +904,7 @@ impl<'v> Stepper<'v> {
             vehicle,
             prepared: Prepared::empty(),
             held: None,
-            live: STATE_DIM,
+            live: Live::all(),
             scratch: ChainScratch::zeros(),
         }
     }
@@ -928,10 +932,10 @@ impl<'v> Stepper<'v> {
             .is_some_and(|held| same_bits(held, inputs))
         {
             self.prepared.update(v, inputs);
-            self.live = v.live_slots(&self.prepared);
+            self.live = v.live(&self.prepared);
             self.held = Some(*inputs);
         }
-        let live = v.live_at(&self.prepared, self.live, x);
+        let live = self.live.at(x);
         v.step_prepared(tableau, t, h, x, (&self.prepared, live), &mut self.scratch)
     }
 
@@ -959,6 +963,129 @@ impl<'v> Stepper<'v> {
         normalize_quaternion(&mut next);
         next
     }
+}
+
+/// The number of actuator-lag slots, from [`IDX_AUX`] to [`IDX_CONTROL`].
+const LAG_DIM: usize = IDX_CONTROL - IDX_AUX;
+
+/// Whether a state left out of a step keeps its bits: finite and not −0 (x + c·(+0) is x
+/// then, for any finite c).
+#[inline(always)]
+fn held(x: f64) -> bool {
+    x.is_finite() && x.to_bits() != (-0.0f64).to_bits()
+}
+
+/// When the step can leave an actuator-lag slot as it is ([`Vehicle::live`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Carry {
+    /// Never: a live term reads it, or it lags toward a command that is not finite or is −0.
+    Never,
+    /// No lag: its derivative is +0, so it keeps any value [`held`] accepts.
+    Held,
+    /// A lag nothing live reads, toward a command with these bits: it keeps that value.
+    At(u64),
+}
+
+/// The live state slots of held inputs ([`Vehicle::live`]): worked out once per change of the
+/// inputs, so that a step only compares the lag states at the end with what they must hold,
+/// or with what they held at the last search.
+#[derive(Debug, Clone, Copy)]
+struct Live {
+    /// One past the last slot whose derivative can be nonzero ([`Vehicle::live_slots`]).
+    slots: usize,
+    /// For each actuator-lag slot, when it can be carried over.
+    carry: [Carry; LAG_DIM],
+    /// The last search's result and what it read: none yet after a change of the inputs.
+    last: Option<Search>,
+}
+
+/// One search of [`carried_from`] over the lag slots, for [`Live::at`].
+#[derive(Debug, Clone, Copy)]
+struct Search {
+    /// The bits of the lag slots it read, and zeros elsewhere.
+    bits: [u64; LAG_DIM],
+    /// All ones in the lag slots it read, zeros elsewhere.
+    read: [u64; LAG_DIM],
+    /// Its result.
+    n: usize,
+}
+
+impl Live {
+    /// Every slot, nothing carried over (nothing prepared yet).
+    fn all() -> Self {
+        Self {
+            slots: STATE_DIM,
+            carry: [Carry::Never; LAG_DIM],
+            last: None,
+        }
+    }
+
+    /// `slots` less the lag slots at its end that the step from `x` leaves unchanged
+    /// ([`carried_from`]). The search's result depends on the bits of the slots it reads
+    /// alone (from `slots - 1` down to the one where it stops): while those stay the same (a
+    /// settled lag keeps its bits from step to step), the last result is returned without a
+    /// search, after one packed comparison.
+    #[inline]
+    fn at(&mut self, x: &StateVector) -> usize {
+        let slots = self.slots;
+        if slots <= IDX_AUX
+            || slots > IDX_CONTROL
+            || self.carry[slots - 1 - IDX_AUX] == Carry::Never
+        {
+            // Nothing to search: no lag slot at the end, a live controller slot, or a lag
+            // slot that is always stepped.
+            return slots;
+        }
+        let bits: [u64; LAG_DIM] = std::array::from_fn(|j| x[IDX_AUX + j].to_bits());
+        if let Some(last) = &self.last {
+            let changed =
+                (0..LAG_DIM).fold(0, |acc, j| acc | ((bits[j] ^ last.bits[j]) & last.read[j]));
+            if changed == 0 {
+                return last.n;
+            }
+        }
+        let n = carried_from(slots, x, |j| self.carry[j]);
+        // Read: from slots - 1 down to n, and slot n - 1 where it stopped, if it did.
+        let lowest = n.saturating_sub(1).max(IDX_AUX);
+        let read: [u64; LAG_DIM] = std::array::from_fn(|j| {
+            if (lowest..slots).contains(&(IDX_AUX + j)) {
+                !0
+            } else {
+                0
+            }
+        });
+        self.last = Some(Search {
+            bits: std::array::from_fn(|j| bits[j] & read[j]),
+            read,
+            n,
+        });
+        n
+    }
+}
+
+impl Carry {
+    /// Whether a slot with this rule holding `x` is left unchanged by the step.
+    #[inline(always)]
+    fn keeps(self, x: f64) -> bool {
+        match self {
+            Carry::Never => false,
+            Carry::Held => held(x),
+            Carry::At(bits) => x.to_bits() == bits,
+        }
+    }
+}
+
+/// `slots` (from [`Vehicle::live_slots`]) less the actuator-lag slots at its end that the step
+/// from `x` leaves unchanged, with `carry(j)` the rule of slot `IDX_AUX + j`: the step carries
+/// them over instead of adding zeros. The search stops at the first slot that must be
+/// stepped, and at once for a live controller slot.
+#[inline(always)]
+fn carried_from(slots: usize, x: &StateVector, carry: impl Fn(usize) -> Carry) -> usize {
+    let mut n = slots;
+    while n > IDX_AUX && n <= IDX_CONTROL && carry(n - 1 - IDX_AUX).keeps(x[n - 1]) {
+        n -= 1;
+    }
+    n
 }
 
 /// Whether two inputs are the same bit for bit (so that what was prepared from one is what the
@@ -1300,7 +1427,7 @@ mod tests {
             control in any::<bool>(),
         ) {
             // A Stepper leaves out the lag slots at the end of the state whose step adds only
-            // zeros (`Vehicle::live_at`): its step must equal the per-stage step, which updates
+            // zeros (`Vehicle::carry`): its step must equal the per-stage step, which updates
             // every slot, bit for bit, whatever the lag states and whoever reads them.
             let v = if lagged_thruster { acutus_with_lagged_thruster() } else { acutus() };
             let mut u = Inputs { medium, rotors_on, ..Inputs::default() };
