@@ -78,6 +78,12 @@ impl RigidBody {
         self.inertia_o_kg_m2
     }
 
+    /// The diagonal of the inertia about o_b when the CG is at o_b on principal axes (so that
+    /// M_RB is diagonal), kg·m².
+    pub fn principal_inertia(&self) -> Option<Vector3<f64>> {
+        self.principal_at_origin
+    }
+
     /// Whether C_RB(ν)ν enters the equations of motion.
     pub fn coriolis(&self) -> bool {
         self.coriolis

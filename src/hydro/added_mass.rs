@@ -42,6 +42,11 @@ impl AddedMass {
         &self.m_a
     }
 
+    /// The diagonal of M_A when it has nothing off the diagonal.
+    pub fn diagonal(&self) -> Option<Vector6<f64>> {
+        self.diagonal
+    }
+
     /// Whether C_A(ν)ν enters the equations of motion.
     pub fn coriolis(&self) -> bool {
         self.coriolis

@@ -55,6 +55,21 @@ pub struct Hull {
     // The diagonal of M⁻¹ when that is all there is (CG at the origin, principal axes,
     // uncoupled added mass: the shipped vehicles), for `acceleration`.
     m_inv_diagonal: Option<Vector6<f64>>,
+    // C_RB ν + C_A ν in one, when both are on, the CG is at the origin with principal axes
+    // and M_A is diagonal (the shipped vehicles underwater): see `Hull::coriolis_wrench`.
+    coriolis_diagonal: Option<DiagonalCoriolis>,
+}
+
+/// The diagonals of M = M_RB + M_A and of M_A's translation block, for the Coriolis and
+/// centripetal wrench of a hull with a diagonal M ([`Hull::coriolis_wrench`]).
+#[derive(Debug, Clone, Copy)]
+struct DiagonalCoriolis {
+    /// Diagonal of M's translation block, m + A_ii, kg.
+    m_v: Vector3<f64>,
+    /// Diagonal of M's rotation block, I_ii + A_ii, kg·m².
+    m_w: Vector3<f64>,
+    /// Diagonal of M_A's translation block, kg.
+    a_v: Vector3<f64>,
 }
 
 /// Why a set of hull terms does not make a hull.
@@ -80,7 +95,19 @@ impl Hull {
         let chol = Cholesky::new(m_sym).ok_or(HullError::MassMatrixNotPositiveDefinite)?;
         let m_inv = chol.inverse();
         let diagonal = m_inv.diagonal();
+        let coriolis_diagonal = match (rigid_body.principal_inertia(), added_mass.diagonal()) {
+            (Some(i), Some(a)) if rigid_body.coriolis() && added_mass.coriolis() => {
+                let m_kg = rigid_body.mass_kg();
+                Some(DiagonalCoriolis {
+                    m_v: Vector3::new(m_kg + a[0], m_kg + a[1], m_kg + a[2]),
+                    m_w: Vector3::new(i[0] + a[3], i[1] + a[4], i[2] + a[5]),
+                    a_v: Vector3::new(a[0], a[1], a[2]),
+                })
+            }
+            _ => None,
+        };
         Ok(Self {
+            coriolis_diagonal,
             rigid_body,
             added_mass,
             damping,
@@ -128,10 +155,32 @@ impl Hull {
     /// ```
     #[inline]
     pub fn wrench(&self, r_nb: &Matrix3<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
-        -(self.rigid_body.coriolis_wrench(nu)
-            + self.added_mass.coriolis_wrench(nu)
-            + self.damping.wrench(nu)
-            + self.restoring.g(r_nb))
+        -(self.coriolis_wrench(nu) + self.damping.wrench(nu) + self.restoring.g(r_nb))
+    }
+
+    /// The Coriolis and centripetal wrench C_RB(ν)ν + C_A(ν)ν, N and N·m in {b}.
+    ///
+    /// With the CG at o_b on principal axes (I_b = diag(I)), M_A = diag(A) and both terms on,
+    /// a = A_v v and b = A_ω ω give
+    ///
+    /// ```text
+    /// C_RB ν = [ m ω×v ; ω×(I ω) ],  C_A ν = [ -a×ω ; -a×v - b×ω ]      Fossen (2021), (6.43)
+    /// sum    = [ ω×(M_v v) ; ω×(M_ω ω) + v×(A_v v) ]
+    /// ```
+    /// with M_v = m + A_v and M_ω = I + A_ω the diagonals of M: three cross products instead
+    /// of five (the same sums, rounded differently). Otherwise the two terms are added as
+    /// [`RigidBody::coriolis_wrench`] and [`AddedMass::coriolis_wrench`] give them.
+    #[inline]
+    pub fn coriolis_wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
+        match &self.coriolis_diagonal {
+            Some(c) => {
+                let (v, w) = split(nu);
+                let f = w.cross(&c.m_v.component_mul(&v));
+                let t = w.cross(&c.m_w.component_mul(&w)) + v.cross(&c.a_v.component_mul(&v));
+                Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
+            }
+            None => self.rigid_body.coriolis_wrench(nu) + self.added_mass.coriolis_wrench(nu),
+        }
     }
 
     /// Body acceleration from Fossen's equation of motion,
@@ -1411,6 +1460,34 @@ mod tests {
                     assert!(dx.rows(0, live).iter().all(|d| d.is_finite()));
                 }
             }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn the_diagonal_coriolis_wrench_is_the_sum_of_its_two_terms(
+            m_kg in 0.5f64..50.0,
+            inertia in prop::array::uniform3(0.01f64..5.0),
+            added in prop::array::uniform6(0.0f64..30.0),
+            nu in prop::array::uniform6(-4.0f64..4.0),
+        ) {
+            // The fused form against C_RB ν + C_A ν term by term (Fossen 2021, eq. 6.43), and
+            // the power it does, νᵀ C(ν) ν, which is zero for any skew-symmetric C.
+            let rb = RigidBody::new(m_kg, Vector3::zeros(), Matrix3::from_diagonal(&Vector3::from(inertia)), true);
+            let am = AddedMass::new(Matrix6::from_diagonal(&Vector6::from(added)), true);
+            let hull = Hull::new(rb.clone(), am.clone(), Damping::zero(), Restoring::new(1.0, 1.0, Vector3::zeros(), Vector3::zeros())).unwrap();
+            prop_assert!(hull.coriolis_diagonal.is_some());
+            let nu = Vector6::from(nu);
+            let fused = hull.coriolis_wrench(&nu);
+            let terms = rb.coriolis_wrench(&nu) + am.coriolis_wrench(&nu);
+            let scale = 1.0 + terms.norm();
+            prop_assert!((fused - terms).norm() <= 1e-13 * scale, "{fused} against {terms}");
+            prop_assert!(nu.dot(&fused).abs() <= 1e-12 * scale * nu.norm());
+            // With either term off, the other alone.
+            let off = RigidBody::new(m_kg, Vector3::zeros(), Matrix3::from_diagonal(&Vector3::from(inertia)), false);
+            let hull = Hull::new(off, am.clone(), Damping::zero(), Restoring::new(1.0, 1.0, Vector3::zeros(), Vector3::zeros())).unwrap();
+            prop_assert!(hull.coriolis_diagonal.is_none());
+            prop_assert_eq!(hull.coriolis_wrench(&nu), am.coriolis_wrench(&nu));
         }
     }
 
