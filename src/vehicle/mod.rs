@@ -609,7 +609,10 @@ impl Vehicle {
         let r_nb = rotation_from_wxyz(q);
         let nu = nu_of(x);
         let (v_b, omega_b) = split(&nu);
-        let mut tau = external_wrench(&r_nb, &p.wrench_b, &p.wrench_n);
+        let mut tau = match p.held_wrench {
+            Some(w) if p.medium == Medium::Water => w,
+            _ => external_wrench(&r_nb, &p.wrench_b, &p.wrench_n),
+        };
         match p.medium {
             Medium::Water => {
                 let rho = self.environment.water_density_kg_m3;
@@ -624,8 +627,10 @@ impl Vehicle {
                         tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
                     }
                 }
-                for (k, t) in self.thrusters.iter().enumerate() {
-                    tau += p.thruster_wrench(t, k, x);
+                if p.held_wrench.is_none() {
+                    for (k, t) in self.thrusters.iter().enumerate() {
+                        tau += p.thruster_wrench(t, k, x);
+                    }
                 }
             }
             Medium::Air if p.rotors_on => tau += self.rotor_wrench(x, p, &omega_b),
@@ -736,15 +741,14 @@ impl Vehicle {
         scratch: &mut ChainScratch<STATE_DIM>,
     ) -> StateVector {
         let mut next = *x;
-        tableau.step_prefix_into_with(
-            t,
-            h,
-            x,
-            live,
-            |_, xs, dx| self.derivative_into(xs, p, live, dx),
-            &mut next,
-            scratch,
-        );
+        let f = |_, xs: &StateVector, dx: &mut StateVector| self.derivative_into(xs, p, live, dx);
+        if live == IDX_AUX {
+            // The rigid body alone (underwater with the rotors stopped, the usual case): a
+            // constant prefix, so that the stage sums compile to straight-line code.
+            tableau.step_prefix_into_with(t, h, x, IDX_AUX, f, &mut next, scratch);
+        } else {
+            tableau.step_prefix_into_with(t, h, x, live, f, &mut next, scratch);
+        }
         normalize_quaternion(&mut next);
         next
     }
@@ -1193,6 +1197,9 @@ struct Prepared {
     // a vehicle without surfaces.
     surfaces: Option<[SurfacePose; MAX_SURFACES]>,
     thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
+    // Underwater, the part of τ the state does not change, when there is one: the body-frame
+    // external wrench plus every thruster's (none lagged, no NED wrench to rotate).
+    held_wrench: Option<Vector6<f64>>,
     thrusters_v: [f64; MAX_THRUSTERS],
     rotors_rad_s: [f64; MAX_ROTORS],
     control_dot: [f64; CONTROL_DIM],
@@ -1211,6 +1218,7 @@ impl Prepared {
             wet: false,
             surfaces: None,
             thruster_wrench: [Vector6::zeros(); MAX_THRUSTERS],
+            held_wrench: None,
             thrusters_v: [0.0; MAX_THRUSTERS],
             rotors_rad_s: [0.0; MAX_ROTORS],
             control_dot: [0.0; CONTROL_DIM],
@@ -1255,6 +1263,12 @@ impl Prepared {
                 }
             }
         }
+        let held = u.wrench_n == Vector6::zeros()
+            && v.thrusters.iter().all(|t| t.time_constant_s() <= 0.0);
+        self.held_wrench = (self.wet && held).then(|| {
+            let thrusters = &self.thruster_wrench[..v.thrusters.len()];
+            thrusters.iter().fold(u.wrench_b, |sum, w| sum + w)
+        });
     }
 
     /// Thruster k's wrench: at its lagged voltage (a state) or its clamped command.
@@ -1393,8 +1407,10 @@ mod tests {
             .iter()
             .enumerate()
         {
+            // A body-frame wrench besides: the hot loop adds it to the thrust once per step.
             let mut u = Inputs {
                 thrusters_v: [12.0, 0.0, 0.0, 0.0],
+                wrench_b: Vector6::new(1.0, -0.5, 2.0, 0.1, -0.2, 0.05),
                 ..Inputs::default()
             };
             u.surfaces_rad[..3].copy_from_slice(deflections);
