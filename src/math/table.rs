@@ -443,7 +443,10 @@ impl Table {
                     x: (self.x[i], self.x[i + 1]),
                     inv_width: self.inv_width[i],
                     y0: at(i),
-                    y1: at(i + 1),
+                    dy: {
+                        let (y0, y1) = (at(i), at(i + 1));
+                        [y1[0] - y0[0], y1[1] - y0[1]]
+                    },
                 })
                 .collect(),
         }
@@ -536,7 +539,8 @@ struct PairSegment {
     x: (f64, f64),
     inv_width: f64,
     y0: [f64; 2],
-    y1: [f64; 2],
+    // y1 - y0 for each column, the difference `Table::value` takes at every lookup.
+    dy: [f64; 2],
 }
 
 impl ColumnPair {
@@ -545,10 +549,7 @@ impl ColumnPair {
     pub fn eval(&self, x: f64) -> (f64, f64) {
         let g = &self.segments[segment_index(&self.x, self.uniform, x)];
         let s = fraction(x, g.x, g.inv_width, self.extrapolation);
-        (
-            g.y0[0] + (g.y1[0] - g.y0[0]) * s,
-            g.y0[1] + (g.y1[1] - g.y0[1]) * s,
-        )
+        (g.y0[0] + g.dy[0] * s, g.y0[1] + g.dy[1] * s)
     }
 }
 
