@@ -610,8 +610,8 @@ impl Vehicle {
         let nu = nu_of(x);
         let (v_b, omega_b) = split(&nu);
         let mut tau = match p.held_wrench {
-            Some(w) if p.medium == Medium::Water => w,
-            _ => external_wrench(&r_nb, &p.wrench_b, &p.wrench_n),
+            Some(w) => w,
+            None => external_wrench(&r_nb, &p.wrench_b, &p.wrench_n),
         };
         match p.medium {
             Medium::Water => {
@@ -1197,8 +1197,8 @@ struct Prepared {
     // a vehicle without surfaces.
     surfaces: Option<[SurfacePose; MAX_SURFACES]>,
     thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
-    // Underwater, the part of τ the state does not change, when there is one: the body-frame
-    // external wrench plus every thruster's (none lagged, no NED wrench to rotate).
+    // Underwater (medium water only), the part of τ the state does not change, when there is
+    // one: the body-frame external wrench plus every thruster's (none lagged, no NED wrench).
     held_wrench: Option<Vector6<f64>>,
     thrusters_v: [f64; MAX_THRUSTERS],
     rotors_rad_s: [f64; MAX_ROTORS],
@@ -1263,9 +1263,10 @@ impl Prepared {
                 }
             }
         }
-        let held = u.wrench_n == Vector6::zeros()
+        let held = u.medium == Medium::Water
+            && u.wrench_n == Vector6::zeros()
             && v.thrusters.iter().all(|t| t.time_constant_s() <= 0.0);
-        self.held_wrench = (self.wet && held).then(|| {
+        self.held_wrench = held.then(|| {
             let thrusters = &self.thruster_wrench[..v.thrusters.len()];
             thrusters.iter().fold(u.wrench_b, |sum, w| sum + w)
         });
@@ -1476,6 +1477,53 @@ mod tests {
                     assert!(dx.rows(0, live).iter().all(|d| d.is_finite()));
                 }
             }
+        }
+    }
+
+    #[test]
+    fn a_stepper_searches_again_when_a_lag_state_it_read_changes() {
+        // The Stepper reuses its last search of the lag slots while the bits it read stay the
+        // same. Held inputs, and between steps a rotor's lag state moved off its command and
+        // back (and to −0 and NaN): every step must still equal the fresh step, which
+        // searches every time.
+        let v = acutus();
+        let mut u = Inputs {
+            thrusters_v: [12.0, 0.0, 0.0, 0.0],
+            ..Inputs::default()
+        };
+        u.surfaces_rad[..3].copy_from_slice(&[0.2, -0.05, -0.05]);
+        u.rotors_rad_s[..4].copy_from_slice(&[300.0, 310.0, 320.0, 330.0]);
+        let mut base = crate::fixtures::cylinder_in_motion();
+        base[2] = 2.0;
+        for k in 0..4 {
+            base[IDX_ROTOR + k] = u.rotors_rad_s[k];
+        }
+        let rk4 = Method::Rk4.tableau();
+        let mut stepper = Stepper::new(&v);
+        let bits = |s: &StateVector| s.map(|a| if a.is_nan() { u64::MAX } else { a.to_bits() });
+        let moves = [
+            None,
+            None,
+            Some((3, 1e-9)),
+            Some((3, 1e-9)),
+            None,
+            Some((0, -0.0)),
+        ];
+        for (step, m) in moves.iter().chain(&[Some((1, f64::NAN)), None]).enumerate() {
+            let mut x = base;
+            if let Some((k, off)) = *m {
+                x[IDX_ROTOR + k] = if off == 0.0 || off.is_nan() {
+                    off
+                } else {
+                    x[IDX_ROTOR + k] + off
+                };
+            }
+            let held = stepper.step_held(&rk4, 0.0, 0.01, &x, &u);
+            let fresh = v.step_held(&rk4, 0.0, 0.01, &x, &u);
+            assert_eq!(bits(&held), bits(&fresh), "step {step}");
+            // A moved state is stepped toward its command; a settled one is carried over.
+            let i = m.map_or(IDX_ROTOR, |(k, _)| IDX_ROTOR + k);
+            assert_eq!(held[i] == x[i], m.is_none(), "step {step}");
         }
     }
 
