@@ -122,16 +122,20 @@ impl Attitude {
 #[inline]
 pub(crate) fn rotation_from_wxyz(q: [f64; 4]) -> Matrix3<f64> {
     let [w, x, y, z] = q;
+    // 2(ab ± cd) as (2a)b ± (2c)d: doubling is exact and commutes with rounding (short of
+    // overflow and the subnormal range), so the entries are the textbook form's, bit for bit,
+    // for three doublings instead of nine. It runs at every stage of every step.
+    let (x2, y2, z2) = (2.0 * x, 2.0 * y, 2.0 * z);
     Matrix3::new(
-        1.0 - 2.0 * (y * y + z * z),
-        2.0 * (x * y - z * w),
-        2.0 * (x * z + y * w),
-        2.0 * (x * y + z * w),
-        1.0 - 2.0 * (x * x + z * z),
-        2.0 * (y * z - x * w),
-        2.0 * (x * z - y * w),
-        2.0 * (y * z + x * w),
-        1.0 - 2.0 * (x * x + y * y),
+        1.0 - (y2 * y + z2 * z),
+        x2 * y - z2 * w,
+        x2 * z + y2 * w,
+        x2 * y + z2 * w,
+        1.0 - (x2 * x + z2 * z),
+        y2 * z - x2 * w,
+        x2 * z - y2 * w,
+        y2 * z + x2 * w,
+        1.0 - (x2 * x + y2 * y),
     )
 }
 
@@ -304,6 +308,25 @@ mod tests {
             let edot = t_euler(e) * omega;
             let e1 = EulerZyx { roll: e.roll + h * edot[0], pitch: e.pitch + h * edot[1], yaw: e.yaw + h * edot[2] };
             assert_relative_eq!(q1.r_nb(), Attitude::from_euler_zyx(e1).r_nb(), epsilon = 1e-9);
+        }
+
+        #[test]
+        fn rotation_entries_are_the_textbook_forms_to_the_bit(q in prop::array::uniform4(-1.0f64..1.0)) {
+            // 1 - 2(y² + z²), 2(xy - zw), ... as Fossen (2021, eq. 2.72) writes them: the
+            // doubled components change no bit.
+            let [w, x, y, z] = q;
+            let want = Matrix3::new(
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - z * w),
+                2.0 * (x * z + y * w),
+                2.0 * (x * y + z * w),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - x * w),
+                2.0 * (x * z - y * w),
+                2.0 * (y * z + x * w),
+                1.0 - 2.0 * (x * x + y * y),
+            );
+            prop_assert_eq!(rotation_from_wxyz(q).map(f64::to_bits), want.map(f64::to_bits));
         }
 
         #[test]
