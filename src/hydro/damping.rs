@@ -54,14 +54,25 @@ impl Entry {
     }
 
     /// (L_ij + Q_ij |ν_j|) ν_j with the set chosen by the sign of ν_j (the negative set for
-    /// ν_j < 0 and NaN).
+    /// ν_j ≤ 0 and NaN, as in [`Diagonal::add_to`]).
     #[inline(always)]
     fn term(&self, nu_j: f64) -> f64 {
-        let pos = nu_j >= 0.0;
+        let pos = nu_j > 0.0;
         let l = if pos { self.pos.0 } else { self.neg.0 };
         let q = if pos { self.pos.1 } else { self.neg.1 };
         (l + q * nu_j.abs()) * nu_j
     }
+}
+
+/// ν split by sign, ν = p + n with p_i = ν_i for ν_i > 0 (else +0) and n_i = ν_i - p_i: for
+/// ν_i > 0, n_i = +0; otherwise p_i = +0 and n_i = ν_i (NaN stays in n). Each of p and n is
+/// one packed operation per pair of components, where choosing coefficients by sign took a
+/// comparison and two selections per component.
+#[inline(always)]
+fn split(nu: &Vector6<f64>) -> ([f64; 6], [f64; 6]) {
+    let p: [f64; 6] = std::array::from_fn(|i| if nu[i] > 0.0 { nu[i] } else { 0.0 });
+    let n = std::array::from_fn(|i| nu[i] - p[i]);
+    (p, n)
 }
 
 /// The diagonal coefficients as four arrays (L⁺, Q⁺, L⁻, Q⁻), so that the six terms are
@@ -102,22 +113,21 @@ impl Diagonal {
         }
     }
 
+    /// out_i += (L_ii + Q_ii |ν_i|) ν_i for each i, the set chosen by the sign of ν_i, as
+    ///
+    /// ```text
+    /// (L⁺ + Q⁺ p) p + (L⁻ - Q⁻ n) n,   ν = p + n   (see `split`)
+    /// ```
+    /// For ν_i > 0 the second product is (L⁻ - Q⁻·0)·0 = ±0 and the first is the term; for
+    /// ν_i ≤ 0 the first is ±0 and the second is (L⁻ + Q⁻|ν_i|) ν_i, since -Q⁻ν_i = Q⁻|ν_i|
+    /// exactly. Adding ±0 to a nonzero value leaves it unchanged, so each term is the selected
+    /// one's value (finite coefficients; a zero term may change the sign of its zero), with no
+    /// selection: the six terms compile to packed pairs.
     #[inline(always)]
-    fn add_to(&self, out: &mut Vector6<f64>, nu: &Vector6<f64>) {
+    fn add_to(&self, out: &mut Vector6<f64>, (p, n): ([f64; 6], [f64; 6])) {
         for i in 0..6 {
-            let n = nu[i];
-            let pos = n >= 0.0;
-            let l = if pos {
-                self.linear_pos[i]
-            } else {
-                self.linear_neg[i]
-            };
-            let q = if pos {
-                self.quadratic_pos[i]
-            } else {
-                self.quadratic_neg[i]
-            };
-            out[i] += (l + q * n.abs()) * n;
+            out[i] += (self.linear_pos[i] + self.quadratic_pos[i] * p[i]) * p[i]
+                + (self.linear_neg[i] - self.quadratic_neg[i] * n[i]) * n[i];
         }
     }
 }
@@ -240,7 +250,7 @@ impl Damping {
             return out;
         }
         self.lower.add_to(&mut out, nu);
-        self.diagonal.add_to(&mut out, nu);
+        self.diagonal.add_to(&mut out, split(nu));
         self.upper.add_to(&mut out, nu);
         out
     }
@@ -356,6 +366,18 @@ mod tests {
         let back = d.wrench(&Vector6::new(-1.0, 0.0, 0.0, 0.0, 0.0, 0.0));
         assert_eq!((fwd[0], fwd[2]), (1.0, 0.5));
         assert_eq!((back[0], back[2]), (-5.0, 0.0));
+    }
+
+    #[test]
+    fn a_nan_component_gives_nan_in_its_rows() {
+        // The split ν = p + n keeps NaN in n, so a NaN velocity is not damped as if it were 0.
+        let mut l = Matrix6::from_diagonal(&Vector6::repeat(2.0));
+        l[(4, 2)] = 0.5;
+        let d = Damping::asymmetric(l, l, l * 2.0, l * 3.0);
+        let f = d.wrench(&Vector6::new(1.0, -1.0, f64::NAN, 0.0, 0.0, 0.0));
+        assert!(f[2].is_nan() && f[4].is_nan(), "{f:?}");
+        // (L⁺ + Q⁺) = 4 for ν_0 = 1; (L⁻ + Q⁻)(-1) = -(4 + 6) for ν_1 = -1.
+        assert_eq!((f[0], f[1], f[3], f[5]), (4.0, -10.0, 0.0, 0.0));
     }
 
     #[test]
