@@ -383,12 +383,7 @@ impl ControlSurface {
                 } else {
                     (Vector3::zeros(), Vector3::zeros())
                 };
-                Some(PlaneFrame {
-                    flow_c: flow.0,
-                    flow_n: flow.1,
-                    arm_c: r.cross(&chord),
-                    arm_n: r.cross(&normal),
-                })
+                Some(PlaneFrame::new(&chord, &normal, &flow, &r))
             }
             _ => None,
         };
@@ -434,17 +429,15 @@ impl ControlSurface {
     #[inline(always)]
     fn section_flow(
         &self,
-        pose: &SurfacePose,
         plane: &PlaneFrame,
         v_b: &Vector3<f64>,
         omega_b: &Vector3<f64>,
     ) -> SectionFlow {
-        let (chord, normal) = (&pose.chord, &pose.normal);
-        let mut vc = v_b.dot(chord);
-        let mut vn = v_b.dot(normal);
+        let [mut vc, mut vn] = PlaneFrame::pair_dot(&plane.cn, v_b);
         if self.rotational_flow {
-            vc += omega_b.dot(&plane.flow_c);
-            vn += omega_b.dot(&plane.flow_n);
+            let [c, n] = PlaneFrame::pair_dot(&plane.flow, omega_b);
+            vc += c;
+            vn += n;
         }
         // atan2(0, 0) = 0: a still plate gets α = 0, and no loads below.
         let alpha_rad = atan2_first_quadrant(vn.abs(), vc.abs());
@@ -454,13 +447,7 @@ impl ControlSurface {
     /// The second half of the in-plane evaluation ([`ControlSurface::section_flow`]): the loads
     /// from the section flow.
     #[inline(always)]
-    fn loads_from_flow(
-        &self,
-        pose: &SurfacePose,
-        plane: &PlaneFrame,
-        flow: &SectionFlow,
-        rho: f64,
-    ) -> SurfaceLoads {
+    fn loads_from_flow(&self, plane: &PlaneFrame, flow: &SectionFlow, rho: f64) -> SurfaceLoads {
         let SectionFlow { vc, vn, alpha_rad } = *flow;
         let speed2 = vc * vc + vn * vn;
         if speed2 == 0.0 {
@@ -476,15 +463,14 @@ impl ControlSurface {
         let fc = -k * (cd * vc + scl * vn);
         let fn_ = k * (scl * vc - cd * vn);
         let (drag, lift) = (q * cd, q * cl);
-        let (chord, normal) = (&pose.chord, &pose.normal);
-        let f = chord * fc + normal * fn_;
-        let m = plane.arm_c * fc + plane.arm_n * fn_;
         SurfaceLoads {
             speed_m_s: speed,
             alpha_rad,
             drag_n: drag,
             lift_n: lift,
-            wrench: Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z),
+            wrench: Vector6::from(std::array::from_fn(|i| {
+                plane.w[i][0] * fc + plane.w[i][1] * fn_
+            })),
         }
     }
 
@@ -592,7 +578,7 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
     ) -> SectionFlow {
         match &pose.plane {
-            Some(plane) => self.section_flow(pose, plane, v_b, omega_b),
+            Some(plane) => self.section_flow(plane, v_b, omega_b),
             None => SectionFlow::default(),
         }
     }
@@ -624,7 +610,7 @@ impl ControlSurface {
         rho: f64,
     ) -> SurfaceLoads {
         match &pose.plane {
-            Some(plane) => self.loads_from_flow(pose, plane, flow, rho),
+            Some(plane) => self.loads_from_flow(plane, flow, rho),
             None => self.loads_general(pose, v_b, omega_b, rho),
         }
     }
@@ -651,15 +637,56 @@ pub(crate) struct SurfacePose {
     plane: Option<PlaneFrame>,
 }
 
-/// The cross products of the in-plane evaluation: the nominal centre of pressure (for the
-/// rotational flow) and the centre of pressure at this deflection (for the moment), each
-/// crossed with the chord and the normal, {b}, m.
+/// The in-plane evaluation's constants at one deflection, laid out for packed arithmetic
+/// (pairs of doubles, 16-byte aligned, so that each pair is one operand): the chord ĉ and the
+/// normal n̂, the nominal centre of pressure crossed with each (for the rotational flow) and the
+/// centre of pressure at this deflection crossed with each (for the moment), {b}, m.
+///
+/// ```text
+/// (v_b·ĉ, v_b·n̂) = Σ_k v_k cn[k],       cn[k] = (ĉ_k, n̂_k)
+/// (ω·(r_cp,0 × ĉ), ω·(r_cp,0 × n̂)) = Σ_k ω_k flow[k]
+/// (F; M) = f_c wc + f_n wn,            wc = (ĉ; r_cp × ĉ),  wn = (n̂; r_cp × n̂)
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(16))]
 struct PlaneFrame {
-    flow_c: Vector3<f64>,
-    flow_n: Vector3<f64>,
-    arm_c: Vector3<f64>,
-    arm_n: Vector3<f64>,
+    cn: [[f64; 2]; 3],
+    flow: [[f64; 2]; 3],
+    w: [[f64; 2]; 6],
+}
+
+impl PlaneFrame {
+    fn new(
+        chord: &Vector3<f64>,
+        normal: &Vector3<f64>,
+        (flow_c, flow_n): &(Vector3<f64>, Vector3<f64>),
+        r_cp: &Vector3<f64>,
+    ) -> Self {
+        let (arm_c, arm_n) = (r_cp.cross(chord), r_cp.cross(normal));
+        Self {
+            cn: std::array::from_fn(|k| [chord[k], normal[k]]),
+            flow: std::array::from_fn(|k| [flow_c[k], flow_n[k]]),
+            w: std::array::from_fn(|i| {
+                if i < 3 {
+                    [chord[i], normal[i]]
+                } else {
+                    [arm_c[i - 3], arm_n[i - 3]]
+                }
+            }),
+        }
+    }
+
+    /// (a·b₀, a·b₁) for the columns b₀, b₁ of `m`, each summed as nalgebra's 3-vector `dot`
+    /// sums, (a_x b_x + a_y b_y) + a_z b_z: the two dot products side by side.
+    #[inline(always)]
+    fn pair_dot(m: &[[f64; 2]; 3], a: &Vector3<f64>) -> [f64; 2] {
+        let mut s = [m[0][0] * a.x, m[0][1] * a.x];
+        for k in 1..3 {
+            s[0] += m[k][0] * a[k];
+            s[1] += m[k][1] * a[k];
+        }
+        s
+    }
 }
 
 impl SurfacePose {
