@@ -449,10 +449,9 @@ impl ControlSurface {
     #[inline(always)]
     fn loads_from_flow(&self, plane: &PlaneFrame, flow: &SectionFlow, rho: f64) -> SurfaceLoads {
         let SectionFlow { vc, vn, alpha_rad } = *flow;
+        // No branch for a still plate: V = 0 makes q and k zero, and with them every load
+        // (C_D and C_L are finite at any α), as the general evaluation's early return gives.
         let speed2 = vc * vc + vn * vn;
-        if speed2 == 0.0 {
-            return SurfaceLoads::default();
-        }
         let speed = speed2.sqrt();
         let (cd, cl) = self.cd_cl.eval(alpha_rad);
         let half_rho_a = 0.5 * rho * self.area_m2;
@@ -998,6 +997,19 @@ mod tests {
             epsilon = 1e-12
         );
         assert_eq!((l.wrench[1], l.wrench[2]), (0.0, 0.0));
+    }
+
+    #[test]
+    fn a_still_plate_takes_no_loads() {
+        // The in-plane evaluation has no branch for V = 0: the loads must still come out zero,
+        // also where v_c² + v_n² underflows, and with the rotational flow on.
+        let s = rudder(Vector3::new(-0.3, 0.0, 0.0), true);
+        assert!(s.pose(0.2, ControlSurface::sin_cos(0.2)).plane.is_some());
+        for v in [0.0, 1e-200, -3e-170] {
+            let l = s.loads(0.2, &Vector3::new(v, v, v), &Vector3::zeros(), 1000.0);
+            assert_eq!((l.speed_m_s, l.drag_n, l.lift_n), (0.0, 0.0, 0.0), "v = {v}");
+            assert!(l.wrench.iter().all(|&w| w == 0.0), "v = {v}: {:?}", l.wrench);
+        }
     }
 
     #[test]
