@@ -688,6 +688,18 @@ impl PlaneFrame {
     }
 }
 
+#[cfg(test)]
+impl SectionFlow {
+    /// NaN in every field: what a kept array of flows may hold before a derivative writes it.
+    pub(crate) fn nan() -> Self {
+        Self {
+            vc: f64::NAN,
+            vn: f64::NAN,
+            alpha_rad: f64::NAN,
+        }
+    }
+}
+
 impl SurfacePose {
     /// The deflection δ, rad.
     #[inline]
@@ -1007,8 +1019,16 @@ mod tests {
         assert!(s.pose(0.2, ControlSurface::sin_cos(0.2)).plane.is_some());
         for v in [0.0, 1e-200, -3e-170] {
             let l = s.loads(0.2, &Vector3::new(v, v, v), &Vector3::zeros(), 1000.0);
-            assert_eq!((l.speed_m_s, l.drag_n, l.lift_n), (0.0, 0.0, 0.0), "v = {v}");
-            assert!(l.wrench.iter().all(|&w| w == 0.0), "v = {v}: {:?}", l.wrench);
+            assert_eq!(
+                (l.speed_m_s, l.drag_n, l.lift_n),
+                (0.0, 0.0, 0.0),
+                "v = {v}"
+            );
+            assert!(
+                l.wrench.iter().all(|&w| w == 0.0),
+                "v = {v}: {:?}",
+                l.wrench
+            );
         }
     }
 

@@ -605,6 +605,22 @@ impl Vehicle {
     /// `live` is written at every call). Slots from `live` on are left as they are.
     #[inline]
     fn derivative_into(&self, x: &StateVector, p: &Prepared, live: usize, dx: &mut StateVector) {
+        self.derivative_with(x, p, live, dx, &mut [SectionFlow::default(); MAX_SURFACES]);
+    }
+
+    /// [`Vehicle::derivative_into`] with the surfaces' section flows kept in `flows` between
+    /// its two passes (whatever it holds: each surface's entry is written before it is read).
+    /// The stepping paths give one array for all the stages of a step, which spares zeroing
+    /// 192 bytes at every stage.
+    #[inline]
+    fn derivative_with(
+        &self,
+        x: &StateVector,
+        p: &Prepared,
+        live: usize,
+        dx: &mut StateVector,
+        flows: &mut [SectionFlow; MAX_SURFACES],
+    ) {
         let q = quaternion_of(x);
         let r_nb = rotation_from_wxyz(q);
         let nu = nu_of(x);
@@ -619,11 +635,10 @@ impl Vehicle {
                 if let Some(poses) = &p.surfaces {
                     // Every angle of attack first, then the loads: see
                     // `ControlSurface::section_flow_posed`.
-                    let mut flows = [SectionFlow::default(); MAX_SURFACES];
-                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&mut flows) {
+                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&mut *flows) {
                         *flow = s.section_flow_posed(pose, &v_b, &omega_b);
                     }
-                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&flows) {
+                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&*flows) {
                         tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
                     }
                 }
@@ -741,7 +756,10 @@ impl Vehicle {
         scratch: &mut ChainScratch<STATE_DIM>,
     ) -> StateVector {
         let mut next = *x;
-        let f = |_, xs: &StateVector, dx: &mut StateVector| self.derivative_into(xs, p, live, dx);
+        let mut flows = [SectionFlow::default(); MAX_SURFACES];
+        let f = |_, xs: &StateVector, dx: &mut StateVector| {
+            self.derivative_with(xs, p, live, dx, &mut flows)
+        };
         if live == IDX_AUX {
             // The rigid body alone (underwater with the rotors stopped, the usual case): a
             // constant prefix, so that the stage sums compile to straight-line code.
@@ -1434,7 +1452,7 @@ mod tests {
         // A Stepper keeps its stage state from step to step with a stale tail (the slots past
         // `live_slots`): the derivative's live part must not read it. NaN in every dead slot
         // must leave the live part of the derivative unchanged, in every medium, with and
-        // without a lagged thruster and a moving controller slot.
+        // without a lagged thruster and a moving controller slot (and NaN in the kept flows).
         for v in [
             acutus(),
             acutus_with_lagged_thruster(),
@@ -1467,7 +1485,9 @@ mod tests {
                     }
                     let (mut dx, mut dx_stale) = (StateVector::zeros(), StateVector::zeros());
                     v.derivative_into(&x, &p, live, &mut dx);
-                    v.derivative_into(&stale, &p, live, &mut dx_stale);
+                    // The flows kept between the stages of a step may hold anything too.
+                    let mut junk = [SectionFlow::nan(); MAX_SURFACES];
+                    v.derivative_with(&stale, &p, live, &mut dx_stale, &mut junk);
                     let bits = |d: &StateVector| d.rows(0, live).map(f64::to_bits);
                     assert_eq!(
                         bits(&dx),
