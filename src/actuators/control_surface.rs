@@ -1,9 +1,10 @@
 //! A control surface (rudder or flap) as a flat plate with tabulated lift and drag
 //! coefficients: the paper's eq. (2)-(9) written in 3-D.
 
-use crate::math::{ColumnPair, Table, atan2_first_quadrant};
+use crate::math::{ColumnPair, Table, atan2_first_quadrant, atan2_first_quadrant_pair};
 use nalgebra::{Unit, Vector3, Vector6};
 use serde::Deserialize;
+use wide::f64x2;
 
 /// What a surface is for; scenarios address surfaces by kind (`rudder`, `flap`) or by name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -319,6 +320,11 @@ impl ControlSurface {
         self.limits_rad
     }
 
+    /// Whether the section flow includes the rotational part ω × r_cp.
+    pub fn rotational_flow(&self) -> bool {
+        self.rotational_flow
+    }
+
     /// The coefficient table.
     pub fn coefficients(&self) -> &Table {
         &self.coefficients
@@ -468,7 +474,8 @@ impl ControlSurface {
             drag_n: drag,
             lift_n: lift,
             wrench: Vector6::from(std::array::from_fn(|i| {
-                plane.w[i][0] * fc + plane.w[i][1] * fn_
+                let w = plane.column_pair(i);
+                w[0] * fc + w[1] * fn_
             })),
         }
     }
@@ -624,6 +631,103 @@ pub(crate) struct SectionFlow {
     alpha_rad: f64,
 }
 
+/// Two in-plane surfaces at their poses, side by side in packed pairs (lane 0, lane 1): the
+/// in-plane evaluation of [`ControlSurface::section_flow`] and
+/// [`ControlSurface::loads_from_flow`] for both at once, each lane through the same
+/// operations in the same order as the one surface, so that each wrench is that of
+/// [`ControlSurface::wrench_posed`], bit for bit. The arctangent is the chain of dependent
+/// operations that sets the pace of the underwater derivative: a pair takes one chain for
+/// two surfaces, and every other operation but the table lookup one packed instruction.
+/// Built by [`PlanePair::new`] when a pose changes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct PlanePair {
+    // [k][0] = (ĉ_k of lane 0, of lane 1), [k][1] the same of n̂: see `PlaneFrame`.
+    cn: [[f64x2; 2]; 3],
+    flow: [[f64x2; 2]; 3],
+    arm: [[f64x2; 2]; 3],
+    // All ones in a lane whose surface takes the rotational flow.
+    rotational: f64x2,
+    half_rho_a: f64x2,
+}
+
+/// The section flow of a [`PlanePair`], lane by lane: v_c, v_n (m/s) and α (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct PairFlow {
+    vc: f64x2,
+    vn: f64x2,
+    alpha_rad: f64x2,
+}
+
+impl PlanePair {
+    /// Surfaces `a` and `b` at their poses in water of density `rho` (kg/m³), or None unless
+    /// both take the in-plane evaluation.
+    pub(crate) fn new(
+        (a, pose_a): (&ControlSurface, &SurfacePose),
+        (b, pose_b): (&ControlSurface, &SurfacePose),
+        rho: f64,
+    ) -> Option<Self> {
+        let (fa, fb) = (pose_a.plane.as_ref()?, pose_b.plane.as_ref()?);
+        let two = |x: f64, y: f64| f64x2::new([x, y]);
+        let lanes = |ma: &[[f64; 2]; 3], mb: &[[f64; 2]; 3]| {
+            std::array::from_fn(|k| std::array::from_fn(|j| two(ma[k][j], mb[k][j])))
+        };
+        let all = |on: bool| f64::from_bits(if on { u64::MAX } else { 0 });
+        // ½ρA as ControlSurface::loads_from_flow forms it.
+        let half_rho_a = |s: &ControlSurface| 0.5 * rho * s.area_m2;
+        Some(Self {
+            cn: lanes(&fa.cn, &fb.cn),
+            flow: lanes(&fa.flow, &fb.flow),
+            arm: lanes(&fa.arm, &fb.arm),
+            rotational: two(all(a.rotational_flow), all(b.rotational_flow)),
+            half_rho_a: two(half_rho_a(a), half_rho_a(b)),
+        })
+    }
+
+    /// The first half, [`ControlSurface::section_flow`] in both lanes.
+    #[inline(always)]
+    pub(crate) fn section_flow(&self, v_b: &Vector3<f64>, omega_b: &Vector3<f64>) -> PairFlow {
+        // (a_x m_x + a_y m_y) + a_z m_z, as `PlaneFrame::pair_dot` sums.
+        let dot = |m: &[[f64x2; 2]; 3], a: &Vector3<f64>, j: usize| {
+            let s = |x: f64| f64x2::splat(x);
+            (m[0][j] * s(a.x) + m[1][j] * s(a.y)) + m[2][j] * s(a.z)
+        };
+        let (vc, vn) = (dot(&self.cn, v_b, 0), dot(&self.cn, v_b, 1));
+        let vc = self
+            .rotational
+            .bitselect(vc + dot(&self.flow, omega_b, 0), vc);
+        let vn = self
+            .rotational
+            .bitselect(vn + dot(&self.flow, omega_b, 1), vn);
+        let alpha_rad = atan2_first_quadrant_pair(vn.abs(), vc.abs());
+        PairFlow { vc, vn, alpha_rad }
+    }
+
+    /// The second half, [`ControlSurface::loads_from_flow`]'s wrench in both lanes, for the
+    /// pair's surfaces `(a, b)` (whose tables give C_D and C_L, one lane at a time).
+    #[inline(always)]
+    pub(crate) fn wrenches(
+        &self,
+        flow: &PairFlow,
+        (a, b): (&ControlSurface, &ControlSurface),
+    ) -> [Vector6<f64>; 2] {
+        let PairFlow { vc, vn, alpha_rad } = *flow;
+        let alpha = alpha_rad.to_array();
+        let ((cd_a, cl_a), (cd_b, cl_b)) = (a.cd_cl.eval(alpha[0]), b.cd_cl.eval(alpha[1]));
+        let (cd, cl) = (f64x2::new([cd_a, cd_b]), f64x2::new([cl_a, cl_b]));
+        let speed2 = vc * vc + vn * vn;
+        let speed = speed2.sqrt();
+        let scl = (vc * vn).simd_gt(f64x2::ZERO).bitselect(-cl, cl);
+        let k = self.half_rho_a * speed;
+        let fc = -k * (cd * vc + scl * vn);
+        let fn_ = k * (scl * vc - cd * vn);
+        let w: [[f64; 2]; 6] = std::array::from_fn(|i| {
+            let w = if i < 3 { &self.cn[i] } else { &self.arm[i - 3] };
+            (w[0] * fc + w[1] * fn_).to_array()
+        });
+        [0, 1].map(|l| Vector6::from_fn(|i, _| w[i][l]))
+    }
+}
+
 /// A control surface at one deflection: what [`ControlSurface::pose`] computes from δ alone.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SurfacePose {
@@ -646,12 +750,14 @@ pub(crate) struct SurfacePose {
 /// (ω·(r_cp,0 × ĉ), ω·(r_cp,0 × n̂)) = Σ_k ω_k flow[k]
 /// (F; M) = f_c wc + f_n wn,            wc = (ĉ; r_cp × ĉ),  wn = (n̂; r_cp × n̂)
 /// ```
+/// with (wc_i, wn_i) = cn[i] for i < 3 and arm[i - 3] below it, arm[k] = ((r_cp × ĉ)_k,
+/// (r_cp × n̂)_k).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C, align(16))]
 struct PlaneFrame {
     cn: [[f64; 2]; 3],
     flow: [[f64; 2]; 3],
-    w: [[f64; 2]; 6],
+    arm: [[f64; 2]; 3],
 }
 
 impl PlaneFrame {
@@ -665,14 +771,14 @@ impl PlaneFrame {
         Self {
             cn: std::array::from_fn(|k| [chord[k], normal[k]]),
             flow: std::array::from_fn(|k| [flow_c[k], flow_n[k]]),
-            w: std::array::from_fn(|i| {
-                if i < 3 {
-                    [chord[i], normal[i]]
-                } else {
-                    [arm_c[i - 3], arm_n[i - 3]]
-                }
-            }),
+            arm: std::array::from_fn(|k| [arm_c[k], arm_n[k]]),
         }
+    }
+
+    /// (wc_i, wn_i): row i of the wrench's two columns.
+    #[inline(always)]
+    fn column_pair(&self, i: usize) -> [f64; 2] {
+        if i < 3 { self.cn[i] } else { self.arm[i - 3] }
     }
 
     /// (a·b₀, a·b₁) for the columns b₀, b₁ of `m`, each summed as nalgebra's 3-vector `dot`
@@ -685,6 +791,19 @@ impl PlaneFrame {
             s[1] += m[k][1] * a[k];
         }
         s
+    }
+}
+
+#[cfg(test)]
+impl PairFlow {
+    /// NaN in every lane of every field (see [`SectionFlow::nan`]).
+    pub(crate) fn nan() -> Self {
+        let nan = f64x2::splat(f64::NAN);
+        Self {
+            vc: nan,
+            vn: nan,
+            alpha_rad: nan,
+        }
     }
 }
 

@@ -7,7 +7,7 @@ mod rotor;
 mod thruster;
 
 pub use control_surface::{ControlSurface, CpArm, SurfaceKind, SurfaceLoads};
-pub(crate) use control_surface::{SectionFlow, SurfacePose};
+pub(crate) use control_surface::{PairFlow, PlanePair, SectionFlow, SurfacePose};
 pub use rotor::{Rotor, RotorCurve};
 pub use thruster::Thruster;
 

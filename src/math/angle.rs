@@ -5,6 +5,9 @@
 //! were the largest single cost of the underwater step. The angle of attack needs only the
 //! first quadrant, which one division and one polynomial cover.
 
+use std::ops::{Add, Mul};
+use wide::f64x2;
+
 /// tan(π/8): where the reduction switches from atan(n/d) to π/4 + atan((n - d)/(n + d)).
 const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
 /// π/4 as a double and the remainder π/4 - PI_4_HI.
@@ -53,7 +56,7 @@ pub fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
     let far = n > TAN_PI_8 * d;
     let u = if far { (n - d) / (n + d) } else { n / d };
     let s = u * u;
-    let tail = u * (s * r_of(s));
+    let tail = u * (s * r_of(s, |c| c));
     // result = c + sign (u + tail), with c = c_hi + c_lo the constant of the case.
     let (c_hi, c_lo, sign) = match (swapped, far) {
         (false, false) => (0.0, 0.0, 1.0),
@@ -64,13 +67,52 @@ pub fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
     c_hi + sign * (u + (tail + sign * c_lo))
 }
 
+/// [`atan2_first_quadrant`] of two points at once, lane by lane in packed arithmetic: each
+/// lane is the scalar function's value, bit for bit (NaN in, NaN out). Every case is worked
+/// out and the lane's own selected, where the scalar function branches; the constants and
+/// signs are those of the scalar cases, and with sign = ±1
+///
+/// ```text
+/// c_hi + sign (u + (tail + sign c_lo)) = c_hi ± z,   z = u + (tail + sign c_lo)
+/// ```
+/// exactly (a multiplication by ±1 and a - z = a + (-z) are exact).
+#[inline(always)]
+pub(crate) fn atan2_first_quadrant_pair(y: f64x2, x: f64x2) -> f64x2 {
+    let splat = f64x2::splat;
+    // In order where y ≤ x; swapped elsewhere, NaN included (so that NaN reaches d).
+    let in_order = y.simd_le(x);
+    let (n, d) = (in_order.bitselect(y, x), in_order.bitselect(x, y));
+    let far = n.simd_gt(splat(TAN_PI_8) * d);
+    let u = far.bitselect((n - d) / (n + d), n / d);
+    let s = u * u;
+    let tail = u * (s * r_of(s, splat));
+    // The case's constant: (0, 1) near the x axis, (π/4, ±1) near the diagonal, (π/2, -1)
+    // near the y axis.
+    let pick = |near_x: f64, diagonal: f64, near_y: f64| {
+        far.bitselect(
+            splat(diagonal),
+            in_order.bitselect(splat(near_x), splat(near_y)),
+        )
+    };
+    let (c_hi, c_lo) = (pick(0.0, PI_4_HI, PI_2_HI), pick(0.0, PI_4_LO, PI_2_LO));
+    let sign = in_order.bitselect(splat(1.0), splat(-1.0));
+    let z = u + (tail + sign * c_lo);
+    let phi = in_order.bitselect(c_hi + z, c_hi - z);
+    // atan2(0, 0) = 0, where the division above made NaN.
+    d.simd_eq(splat(0.0)).bitselect(splat(0.0), phi)
+}
+
 /// R(s) by Estrin's scheme: pairs, then pairs of pairs with s², s⁴, s⁸. The same polynomial
 /// as Horner's rule with a third of its chain of dependent operations (the angle of attack sits
-/// on the critical path of every derivative).
+/// on the critical path of every derivative). For one double or a pair (`splat` makes a
+/// coefficient of the type).
 #[inline(always)]
-fn r_of(s: f64) -> f64 {
-    // c[i] is the coefficient of s^i.
-    let c = |i: usize| R[10 - i];
+fn r_of<T>(s: T, splat: impl Fn(f64) -> T) -> T
+where
+    T: Copy + Add<Output = T> + Mul<Output = T>,
+{
+    // c(i) is the coefficient of s^i.
+    let c = |i: usize| splat(R[10 - i]);
     let s2 = s * s;
     let s4 = s2 * s2;
     let s8 = s4 * s4;
@@ -134,7 +176,56 @@ mod tests {
         }
     }
 
+    /// The bits of a result, with every NaN alike.
+    fn bits(v: f64) -> u64 {
+        if v.is_nan() { u64::MAX } else { v.to_bits() }
+    }
+
+    #[test]
+    fn a_pair_is_two_scalars_at_the_axes_boundaries_and_specials() {
+        let mut points = vec![
+            (0.0, 0.0),
+            (0.0, 1.0),
+            (1.0, 0.0),
+            (2.5, 2.5),
+            (1e-300, 1.0),
+        ];
+        for r in [TAN_PI_8, 1.0, 1.0 / TAN_PI_8] {
+            for k in -3i64..=3 {
+                points.push((f64::from_bits((r.to_bits() as i64 + k) as u64), 1.0));
+            }
+        }
+        points.extend([
+            (f64::NAN, 1.0),
+            (1.0, f64::NAN),
+            (f64::INFINITY, 1.0),
+            (5e-324, 0.0),
+        ]);
+        for &(y0, x0) in &points {
+            for &(y1, x1) in &points {
+                let pair = atan2_first_quadrant_pair(f64x2::new([y0, y1]), f64x2::new([x0, x1]));
+                let [a, b] = pair.to_array();
+                assert_eq!(bits(a), bits(atan2_first_quadrant(y0, x0)), "({y0}, {x0})");
+                assert_eq!(bits(b), bits(atan2_first_quadrant(y1, x1)), "({y1}, {x1})");
+            }
+        }
+    }
+
     proptest! {
+        #[test]
+        fn a_pair_is_two_scalars(
+            y in prop::array::uniform2(0.0f64..1e3),
+            x in prop::array::uniform2(0.0f64..1e3),
+            scale in -30i32..30,
+        ) {
+            let k = 2f64.powi(scale);
+            let (y, x) = (y.map(|v| v * k), x.map(|v| v * k));
+            let pair = atan2_first_quadrant_pair(f64x2::new(y), f64x2::new(x)).to_array();
+            for l in 0..2 {
+                prop_assert_eq!(bits(pair[l]), bits(atan2_first_quadrant(y[l], x[l])));
+            }
+        }
+
         #[test]
         fn random_points_within_two_ulp(y in 0.0f64..1e3, x in 0.0f64..1e3, scale in -30i32..30) {
             let k = 2f64.powi(scale);

@@ -11,6 +11,7 @@ mod rotation;
 mod table;
 
 pub use angle::atan2_first_quadrant;
+pub(crate) use angle::atan2_first_quadrant_pair;
 
 pub use rotation::{Attitude, EulerZyx, j_euler, j_quaternion, quaternion_rate, ssa, t_euler};
 pub(crate) use rotation::{down_in_body, quaternion_derivative, rotation_from_wxyz};

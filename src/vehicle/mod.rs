@@ -10,8 +10,8 @@ pub use state::{
 pub(crate) use state::{nu_of, quaternion_of};
 
 use crate::actuators::{
-    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, SectionFlow, SurfacePose,
-    Thruster,
+    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, PairFlow, PlanePair, Rotor,
+    SectionFlow, SurfacePose, Thruster,
 };
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::integrator::{ButcherTableau, ChainScratch};
@@ -605,13 +605,13 @@ impl Vehicle {
     /// `live` is written at every call). Slots from `live` on are left as they are.
     #[inline]
     fn derivative_into(&self, x: &StateVector, p: &Prepared, live: usize, dx: &mut StateVector) {
-        self.derivative_with(x, p, live, dx, &mut [SectionFlow::default(); MAX_SURFACES]);
+        self.derivative_with(x, p, live, dx, &mut SurfaceScratch::default());
     }
 
     /// [`Vehicle::derivative_into`] with the surfaces' section flows kept in `flows` between
     /// its two passes (whatever it holds: each surface's entry is written before it is read).
-    /// The stepping paths give one array for all the stages of a step, which spares zeroing
-    /// 192 bytes at every stage.
+    /// The stepping paths give one for all the stages of a step, which spares zeroing it at
+    /// every stage.
     #[inline]
     fn derivative_with(
         &self,
@@ -619,7 +619,7 @@ impl Vehicle {
         p: &Prepared,
         live: usize,
         dx: &mut StateVector,
-        flows: &mut [SectionFlow; MAX_SURFACES],
+        flows: &mut SurfaceScratch,
     ) {
         let q = quaternion_of(x);
         let r_nb = rotation_from_wxyz(q);
@@ -635,11 +635,26 @@ impl Vehicle {
                 if let Some(poses) = &p.surfaces {
                     // Every angle of attack first, then the loads: see
                     // `ControlSurface::section_flow_posed`.
-                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&mut *flows) {
+                    let (first, pairs) = match &p.pairs {
+                        Some(plan) => (plan.first, &plan.pairs[..plan.len]),
+                        None => (self.surfaces.len(), &[][..]),
+                    };
+                    let (singles, paired) = self.surfaces.split_at(first);
+                    let SurfaceScratch { flows, pair_flows } = flows;
+                    for ((s, pose), flow) in singles.iter().zip(poses).zip(&mut *flows) {
                         *flow = s.section_flow_posed(pose, &v_b, &omega_b);
                     }
-                    for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&*flows) {
+                    for (pair, flow) in pairs.iter().zip(&mut *pair_flows) {
+                        *flow = pair.section_flow(&v_b, &omega_b);
+                    }
+                    for ((s, pose), flow) in singles.iter().zip(poses).zip(&*flows) {
                         tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
+                    }
+                    for ((pair, flow), two) in pairs.iter().zip(&*pair_flows).zip(paired.chunks(2))
+                    {
+                        let [a, b] = pair.wrenches(flow, (&two[0], &two[1]));
+                        tau += a;
+                        tau += b;
                     }
                 }
                 if p.held_wrench.is_none() {
@@ -756,7 +771,7 @@ impl Vehicle {
         scratch: &mut ChainScratch<STATE_DIM>,
     ) -> StateVector {
         let mut next = *x;
-        let mut flows = [SectionFlow::default(); MAX_SURFACES];
+        let mut flows = SurfaceScratch::default();
         let f = |_, xs: &StateVector, dx: &mut StateVector| {
             self.derivative_with(xs, p, live, dx, &mut flows)
         };
@@ -1002,7 +1017,7 @@ impl<'v> Stepper<'v> {
             .as_ref()
             .is_some_and(|held| same_bits(held, inputs))
         {
-            self.prepared.update(v, inputs);
+            self.prepared.update_with(v, inputs, true);
             self.live = v.live(&self.prepared);
             self.held = Some(*inputs);
         }
@@ -1159,6 +1174,58 @@ fn carried_from(slots: usize, x: &StateVector, carry: impl Fn(usize) -> Carry) -
     n
 }
 
+/// The surfaces of a vehicle in packed pairs ([`PlanePair`]): the first `first` (0 or 1, so
+/// that the pairs cover the rest) one at a time, then `len` pairs of consecutive surfaces, so
+/// that their wrenches are added to τ in the vehicle's order, as one at a time.
+#[derive(Debug, Clone, Copy)]
+struct PairPlan {
+    first: usize,
+    len: usize,
+    pairs: [PlanePair; MAX_SURFACES / 2],
+}
+
+impl PairPlan {
+    /// No pairs.
+    fn empty() -> Self {
+        Self {
+            first: 0,
+            len: 0,
+            pairs: [PlanePair::default(); MAX_SURFACES / 2],
+        }
+    }
+
+    /// Makes the plan for `v`'s surfaces at `poses` in place; false for fewer than two surfaces
+    /// or when one in a pair does not take the in-plane evaluation (the first, alone, may
+    /// take either).
+    fn make(&mut self, v: &Vehicle, poses: &[SurfacePose; MAX_SURFACES]) -> bool {
+        let n = v.surfaces.len();
+        if n < 2 {
+            return false;
+        }
+        (self.first, self.len) = (n % 2, n / 2);
+        let rho = v.environment.water_density_kg_m3;
+        for (j, pair) in self.pairs[..self.len].iter_mut().enumerate() {
+            let (a, b) = (self.first + 2 * j, self.first + 2 * j + 1);
+            match PlanePair::new(
+                (&v.surfaces[a], &poses[a]),
+                (&v.surfaces[b], &poses[b]),
+                rho,
+            ) {
+                Some(p) => *pair = p,
+                None => return false,
+            }
+        }
+        true
+    }
+}
+
+/// Where the derivative keeps the surfaces' section flows between its two passes.
+#[derive(Debug, Clone, Copy, Default)]
+struct SurfaceScratch {
+    flows: [SectionFlow; MAX_SURFACES],
+    pair_flows: [PairFlow; MAX_SURFACES / 2],
+}
+
 /// Whether two inputs are the same bit for bit (so that what was prepared from one is what the
 /// other would give: `==` takes 0.0 for −0.0 and never NaN for NaN).
 #[inline(always)]
@@ -1214,6 +1281,9 @@ struct Prepared {
     // Some for a vehicle with surfaces once prepared wet: none to fill (1.7 kB) in air or for
     // a vehicle without surfaces.
     surfaces: Option<[SurfacePose; MAX_SURFACES]>,
+    // The surfaces in packed pairs, when every one takes the in-plane evaluation (and there
+    // are at least two): made from the poses whenever one changes.
+    pairs: Option<PairPlan>,
     thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
     // Underwater (medium water only), the part of τ the state does not change, when there is
     // one: the body-frame external wrench plus every thruster's (none lagged, no NED wrench).
@@ -1235,6 +1305,7 @@ impl Prepared {
             wrench_n: Vector6::zeros(),
             wet: false,
             surfaces: None,
+            pairs: None,
             thruster_wrench: [Vector6::zeros(); MAX_THRUSTERS],
             held_wrench: None,
             thrusters_v: [0.0; MAX_THRUSTERS],
@@ -1247,6 +1318,14 @@ impl Prepared {
     /// has not changed (bit for bit).
     #[inline]
     fn update(&mut self, v: &Vehicle, u: &Inputs) {
+        self.update_with(v, u, false);
+    }
+
+    /// [`Prepared::update`], making the surfaces' packed pairs ([`PairPlan`]) too when `pairs`
+    /// is set: worth it where the preparation serves many steps (a [`Stepper`]'s held
+    /// inputs); a step that prepares its own inputs pays more to make them than they save.
+    #[inline]
+    fn update_with(&mut self, v: &Vehicle, u: &Inputs, pairs: bool) {
         let had_poses = self.wet;
         self.medium = u.medium;
         self.frozen = u.frozen;
@@ -1267,11 +1346,22 @@ impl Prepared {
                 let poses = self
                     .surfaces
                     .get_or_insert_with(|| [SurfacePose::default(); MAX_SURFACES]);
+                let mut changed = !had_poses;
                 for (k, s) in v.surfaces.iter().enumerate() {
                     let delta = s.clamp(u.surfaces_rad[k]);
                     let pose = &mut poses[k];
                     if !(had_poses && pose.delta_rad().to_bits() == delta.to_bits()) {
                         *pose = s.pose(delta, ControlSurface::sin_cos(delta));
+                        changed = true;
+                    }
+                }
+                if !pairs {
+                    self.pairs = None;
+                } else if changed || self.pairs.is_none() {
+                    // Made in place: the plan is 1.3 kB, and returned by value it was copied.
+                    let plan = self.pairs.get_or_insert_with(PairPlan::empty);
+                    if !plan.make(v, poses) {
+                        self.pairs = None;
                     }
                 }
             }
@@ -1382,6 +1472,79 @@ mod tests {
         cfg.build(&src).expect("builds")
     }
 
+    /// The shipped vehicle's text with `edit` applied, built.
+    fn acutus_text(edit: impl Fn(String) -> String) -> Vehicle {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/vehicles/acutus/vehicle.toml");
+        let text = edit(std::fs::read_to_string(&path).expect("the shipped vehicle"));
+        let src = crate::config::Source::from_text(&path, text);
+        let cfg: crate::config::VehicleConfig = src.parse().expect("parses");
+        cfg.build(&src).expect("builds")
+    }
+
+    /// Variants of the shipped vehicle for the surfaces' pairs: the two flaps alone (one pair,
+    /// no single surface), the right flap without rotational flow (lanes that differ), and
+    /// the rudder on an oblique hinge (a single surface off the in-plane evaluation).
+    fn pairing_variants() -> Vec<(&'static str, Vehicle)> {
+        let without_rudder = acutus_text(|t| {
+            let start = t
+                .find("[[control_surface]]\nname = \"rudder\"")
+                .expect("the rudder");
+            let end = start + 1 + t[start + 1..].find("[[control_surface]]").expect("a flap");
+            format!("{}{}", &t[..start], &t[end..])
+        });
+        assert_eq!(without_rudder.surfaces.len(), 2);
+        let one_flap_still = acutus_text(|t| {
+            let k = t.find("name = \"flap_right\"").expect("the right flap");
+            let (head, tail) = t.split_at(k);
+            format!(
+                "{head}{}",
+                tail.replacen("rotational_flow = true", "rotational_flow = false", 1)
+            )
+        });
+        assert!(!one_flap_still.surfaces[2].rotational_flow());
+        let oblique_rudder = acutus_edited(
+            "hinge_axis = [0.0, 0.0, -1.0]",
+            "hinge_axis = [0.2, 0.0, -1.0]",
+        );
+        vec![
+            ("shipped", acutus()),
+            ("two flaps", without_rudder),
+            ("one flap without rotational flow", one_flap_still),
+            ("oblique rudder", oblique_rudder),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn paired_surfaces_give_the_one_at_a_time_step(
+            state in prop::array::uniform13(-1.5f64..1.5),
+            deflections in prop::array::uniform3(prop_oneof![Just(0.0), Just(-0.0), -0.8f64..0.8]),
+            still in any::<bool>(),
+        ) {
+            // A Stepper's held step evaluates the surfaces in packed pairs; Vehicle::step_held
+            // one at a time. Bit for bit the same, for every way the vehicle's surfaces pair
+            // up, at random states (or a still body: zero flow on every plate).
+            let rk4 = Method::Rk4.tableau();
+            for (name, v) in pairing_variants() {
+                let mut x = StateVector::from_fn(|i, _| if i < 13 && !still { state[i] } else { 0.0 });
+                x[2] += 2.0;
+                x[3] += 1.0;
+                normalize_quaternion(&mut x);
+                let mut u = Inputs { thrusters_v: [10.0, 0.0, 0.0, 0.0], ..Inputs::default() };
+                let n = v.surfaces.len();
+                u.surfaces_rad[..n].copy_from_slice(&deflections[..n]);
+                let mut stepper = Stepper::new(&v);
+                let paired = stepper.step_held(&rk4, 0.0, 0.01, &x, &u);
+                prop_assert!(stepper.prepared.pairs.is_some(), "{}: no pairs", name);
+                let single = v.step_held(&rk4, 0.0, 0.01, &x, &u);
+                let bits = |s: &StateVector| s.map(f64::to_bits);
+                prop_assert_eq!(bits(&paired), bits(&single), "{}", name);
+            }
+        }
+    }
+
     #[test]
     fn diagonal_mass_inverse_gives_the_full_product() {
         // The shipped vehicle (diagonal M in water and in air) and a hull with the CG off the
@@ -1486,7 +1649,10 @@ mod tests {
                     let (mut dx, mut dx_stale) = (StateVector::zeros(), StateVector::zeros());
                     v.derivative_into(&x, &p, live, &mut dx);
                     // The flows kept between the stages of a step may hold anything too.
-                    let mut junk = [SectionFlow::nan(); MAX_SURFACES];
+                    let mut junk = SurfaceScratch {
+                        flows: [SectionFlow::nan(); MAX_SURFACES],
+                        pair_flows: [PairFlow::nan(); MAX_SURFACES / 2],
+                    };
                     v.derivative_with(&stale, &p, live, &mut dx_stale, &mut junk);
                     let bits = |d: &StateVector| d.rows(0, live).map(f64::to_bits);
                     assert_eq!(
