@@ -650,7 +650,8 @@ impl Vehicle {
                     for ((s, pose), flow) in singles.iter().zip(poses).zip(&*flows) {
                         tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
                     }
-                    for ((pair, flow), two) in pairs.iter().zip(&*pair_flows).zip(paired.chunks(2))
+                    for ((pair, flow), two) in
+                        pairs.iter().zip(&*pair_flows).zip(paired.chunks_exact(2))
                     {
                         let [a, b] = pair.wrenches(flow, (&two[0], &two[1]));
                         tau += a;
