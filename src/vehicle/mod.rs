@@ -635,27 +635,41 @@ impl Vehicle {
                 if let Some(poses) = &p.surfaces {
                     // Every angle of attack first, then the loads: see
                     // `ControlSurface::section_flow_posed`.
-                    let (first, pairs) = match &p.pairs {
-                        Some(plan) => (plan.first, &plan.pairs[..plan.len]),
-                        None => (self.surfaces.len(), &[][..]),
-                    };
-                    let (singles, paired) = self.surfaces.split_at(first);
                     let SurfaceScratch { flows, pair_flows } = flows;
-                    for ((s, pose), flow) in singles.iter().zip(poses).zip(&mut *flows) {
-                        *flow = s.section_flow_posed(pose, &v_b, &omega_b);
-                    }
-                    for (pair, flow) in pairs.iter().zip(&mut *pair_flows) {
-                        *flow = pair.section_flow(&v_b, &omega_b);
-                    }
-                    for ((s, pose), flow) in singles.iter().zip(poses).zip(&*flows) {
-                        tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
-                    }
-                    for ((pair, flow), two) in
-                        pairs.iter().zip(&*pair_flows).zip(paired.chunks_exact(2))
-                    {
-                        let [a, b] = pair.wrenches(flow, (&two[0], &two[1]));
-                        tau += a;
-                        tau += b;
+                    match &p.pairs {
+                        Some(plan) => {
+                            // Surface 0 alone when the number is odd, then the pairs.
+                            let single = plan.first == 1;
+                            let (s0, pose0) = (&self.surfaces[0], &poses[0]);
+                            let f0 = if single {
+                                s0.section_flow_posed(pose0, &v_b, &omega_b)
+                            } else {
+                                SectionFlow::default()
+                            };
+                            let pairs = &plan.pairs[..plan.len];
+                            for (pair, flow) in pairs.iter().zip(pair_flows.iter_mut()) {
+                                *flow = pair.section_flow(&v_b, &omega_b);
+                            }
+                            if single {
+                                tau += s0.wrench_with_flow(pose0, &f0, &v_b, &omega_b, rho);
+                            }
+                            let paired = self.surfaces[plan.first..].chunks_exact(2);
+                            for ((pair, flow), two) in pairs.iter().zip(&*pair_flows).zip(paired) {
+                                let [a, b] = pair.wrenches(flow, (&two[0], &two[1]));
+                                tau += a;
+                                tau += b;
+                            }
+                        }
+                        None => {
+                            for ((s, pose), flow) in
+                                self.surfaces.iter().zip(poses).zip(&mut *flows)
+                            {
+                                *flow = s.section_flow_posed(pose, &v_b, &omega_b);
+                            }
+                            for ((s, pose), flow) in self.surfaces.iter().zip(poses).zip(&*flows) {
+                                tau += s.wrench_with_flow(pose, flow, &v_b, &omega_b, rho);
+                            }
+                        }
                     }
                 }
                 if p.held_wrench.is_none() {
