@@ -389,7 +389,12 @@ impl ControlSurface {
                 } else {
                     (Vector3::zeros(), Vector3::zeros())
                 };
-                Some(PlaneFrame::new(&chord, &normal, &flow, &r))
+                Some(PlaneFrame {
+                    flow_c: flow.0,
+                    flow_n: flow.1,
+                    arm_c: r.cross(&chord),
+                    arm_n: r.cross(&normal),
+                })
             }
             _ => None,
         };
@@ -435,15 +440,17 @@ impl ControlSurface {
     #[inline(always)]
     fn section_flow(
         &self,
+        pose: &SurfacePose,
         plane: &PlaneFrame,
         v_b: &Vector3<f64>,
         omega_b: &Vector3<f64>,
     ) -> SectionFlow {
-        let [mut vc, mut vn] = PlaneFrame::pair_dot(&plane.cn, v_b);
+        let (chord, normal) = (&pose.chord, &pose.normal);
+        let mut vc = v_b.dot(chord);
+        let mut vn = v_b.dot(normal);
         if self.rotational_flow {
-            let [c, n] = PlaneFrame::pair_dot(&plane.flow, omega_b);
-            vc += c;
-            vn += n;
+            vc += omega_b.dot(&plane.flow_c);
+            vn += omega_b.dot(&plane.flow_n);
         }
         // atan2(0, 0) = 0: a still plate gets α = 0, and no loads below.
         let alpha_rad = atan2_first_quadrant(vn.abs(), vc.abs());
@@ -453,7 +460,13 @@ impl ControlSurface {
     /// The second half of the in-plane evaluation ([`ControlSurface::section_flow`]): the loads
     /// from the section flow.
     #[inline(always)]
-    fn loads_from_flow(&self, plane: &PlaneFrame, flow: &SectionFlow, rho: f64) -> SurfaceLoads {
+    fn loads_from_flow(
+        &self,
+        pose: &SurfacePose,
+        plane: &PlaneFrame,
+        flow: &SectionFlow,
+        rho: f64,
+    ) -> SurfaceLoads {
         let SectionFlow { vc, vn, alpha_rad } = *flow;
         // No branch for a still plate: V = 0 makes q and k zero, and with them every load
         // (C_D and C_L are finite at any α), as the general evaluation's early return gives.
@@ -468,15 +481,15 @@ impl ControlSurface {
         let fc = -k * (cd * vc + scl * vn);
         let fn_ = k * (scl * vc - cd * vn);
         let (drag, lift) = (q * cd, q * cl);
+        let (chord, normal) = (&pose.chord, &pose.normal);
+        let f = chord * fc + normal * fn_;
+        let m = plane.arm_c * fc + plane.arm_n * fn_;
         SurfaceLoads {
             speed_m_s: speed,
             alpha_rad,
             drag_n: drag,
             lift_n: lift,
-            wrench: Vector6::from(std::array::from_fn(|i| {
-                let w = plane.column_pair(i);
-                w[0] * fc + w[1] * fn_
-            })),
+            wrench: Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z),
         }
     }
 
@@ -584,7 +597,7 @@ impl ControlSurface {
         omega_b: &Vector3<f64>,
     ) -> SectionFlow {
         match &pose.plane {
-            Some(plane) => self.section_flow(plane, v_b, omega_b),
+            Some(plane) => self.section_flow(pose, plane, v_b, omega_b),
             None => SectionFlow::default(),
         }
     }
@@ -616,7 +629,7 @@ impl ControlSurface {
         rho: f64,
     ) -> SurfaceLoads {
         match &pose.plane {
-            Some(plane) => self.loads_from_flow(plane, flow, rho),
+            Some(plane) => self.loads_from_flow(pose, plane, flow, rho),
             None => self.loads_general(pose, v_b, omega_b, rho),
         }
     }
@@ -641,7 +654,8 @@ pub(crate) struct SectionFlow {
 /// Built by [`PlanePair::new`] when a pose changes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct PlanePair {
-    // [k][0] = (ĉ_k of lane 0, of lane 1), [k][1] the same of n̂: see `PlaneFrame`.
+    // [k][0] = (ĉ_k of lane 0, of lane 1), [k][1] the same of n̂; `flow` and `arm` the
+    // same of `PlaneFrame`'s flow_c, flow_n and arm_c, arm_n.
     cn: [[f64x2; 2]; 3],
     flow: [[f64x2; 2]; 3],
     arm: [[f64x2; 2]; 3],
@@ -668,16 +682,20 @@ impl PlanePair {
     ) -> Option<Self> {
         let (fa, fb) = (pose_a.plane.as_ref()?, pose_b.plane.as_ref()?);
         let two = |x: f64, y: f64| f64x2::new([x, y]);
-        let lanes = |ma: &[[f64; 2]; 3], mb: &[[f64; 2]; 3]| {
-            std::array::from_fn(|k| std::array::from_fn(|j| two(ma[k][j], mb[k][j])))
+        // [k][j]: component k of the j-th vector, lane 0 from `a`, lane 1 from `b`.
+        let lanes = |a: [&Vector3<f64>; 2], b: [&Vector3<f64>; 2]| {
+            std::array::from_fn(|k| std::array::from_fn(|j| two(a[j][k], b[j][k])))
         };
         let all = |on: bool| f64::from_bits(if on { u64::MAX } else { 0 });
         // ½ρA as ControlSurface::loads_from_flow forms it.
         let half_rho_a = |s: &ControlSurface| 0.5 * rho * s.area_m2;
         Some(Self {
-            cn: lanes(&fa.cn, &fb.cn),
-            flow: lanes(&fa.flow, &fb.flow),
-            arm: lanes(&fa.arm, &fb.arm),
+            cn: lanes(
+                [&pose_a.chord, &pose_a.normal],
+                [&pose_b.chord, &pose_b.normal],
+            ),
+            flow: lanes([&fa.flow_c, &fa.flow_n], [&fb.flow_c, &fb.flow_n]),
+            arm: lanes([&fa.arm_c, &fa.arm_n], [&fb.arm_c, &fb.arm_n]),
             rotational: two(all(a.rotational_flow), all(b.rotational_flow)),
             half_rho_a: two(half_rho_a(a), half_rho_a(b)),
         })
@@ -686,7 +704,7 @@ impl PlanePair {
     /// The first half, [`ControlSurface::section_flow`] in both lanes.
     #[inline(always)]
     pub(crate) fn section_flow(&self, v_b: &Vector3<f64>, omega_b: &Vector3<f64>) -> PairFlow {
-        // (a_x m_x + a_y m_y) + a_z m_z, as `PlaneFrame::pair_dot` sums.
+        // (a_x m_x + a_y m_y) + a_z m_z, as nalgebra's 3-vector `dot` sums.
         let dot = |m: &[[f64x2; 2]; 3], a: &Vector3<f64>, j: usize| {
             let s = |x: f64| f64x2::splat(x);
             (m[0][j] * s(a.x) + m[1][j] * s(a.y)) + m[2][j] * s(a.z)
@@ -740,58 +758,15 @@ pub(crate) struct SurfacePose {
     plane: Option<PlaneFrame>,
 }
 
-/// The in-plane evaluation's constants at one deflection, laid out for packed arithmetic
-/// (pairs of doubles, 16-byte aligned, so that each pair is one operand): the chord ĉ and the
-/// normal n̂, the nominal centre of pressure crossed with each (for the rotational flow) and the
-/// centre of pressure at this deflection crossed with each (for the moment), {b}, m.
-///
-/// ```text
-/// (v_b·ĉ, v_b·n̂) = Σ_k v_k cn[k],       cn[k] = (ĉ_k, n̂_k)
-/// (ω·(r_cp,0 × ĉ), ω·(r_cp,0 × n̂)) = Σ_k ω_k flow[k]
-/// (F; M) = f_c wc + f_n wn,            wc = (ĉ; r_cp × ĉ),  wn = (n̂; r_cp × n̂)
-/// ```
-/// with (wc_i, wn_i) = cn[i] for i < 3 and arm[i - 3] below it, arm[k] = ((r_cp × ĉ)_k,
-/// (r_cp × n̂)_k).
+/// The cross products of the in-plane evaluation: the nominal centre of pressure (for the
+/// rotational flow) and the centre of pressure at this deflection (for the moment), each
+/// crossed with the chord and the normal, {b}, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(16))]
 struct PlaneFrame {
-    cn: [[f64; 2]; 3],
-    flow: [[f64; 2]; 3],
-    arm: [[f64; 2]; 3],
-}
-
-impl PlaneFrame {
-    fn new(
-        chord: &Vector3<f64>,
-        normal: &Vector3<f64>,
-        (flow_c, flow_n): &(Vector3<f64>, Vector3<f64>),
-        r_cp: &Vector3<f64>,
-    ) -> Self {
-        let (arm_c, arm_n) = (r_cp.cross(chord), r_cp.cross(normal));
-        Self {
-            cn: std::array::from_fn(|k| [chord[k], normal[k]]),
-            flow: std::array::from_fn(|k| [flow_c[k], flow_n[k]]),
-            arm: std::array::from_fn(|k| [arm_c[k], arm_n[k]]),
-        }
-    }
-
-    /// (wc_i, wn_i): row i of the wrench's two columns.
-    #[inline(always)]
-    fn column_pair(&self, i: usize) -> [f64; 2] {
-        if i < 3 { self.cn[i] } else { self.arm[i - 3] }
-    }
-
-    /// (a·b₀, a·b₁) for the columns b₀, b₁ of `m`, each summed as nalgebra's 3-vector `dot`
-    /// sums, (a_x b_x + a_y b_y) + a_z b_z: the two dot products side by side.
-    #[inline(always)]
-    fn pair_dot(m: &[[f64; 2]; 3], a: &Vector3<f64>) -> [f64; 2] {
-        let mut s = [m[0][0] * a.x, m[0][1] * a.x];
-        for k in 1..3 {
-            s[0] += m[k][0] * a[k];
-            s[1] += m[k][1] * a[k];
-        }
-        s
-    }
+    flow_c: Vector3<f64>,
+    flow_n: Vector3<f64>,
+    arm_c: Vector3<f64>,
+    arm_n: Vector3<f64>,
 }
 
 #[cfg(test)]
