@@ -244,11 +244,15 @@ impl Damping {
     /// ν_i: the same terms, without the six selections per call.
     #[inline]
     pub fn wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
-        let mut out = Vector6::zeros();
         if self.symmetric_diagonal {
+            // Its own sum, apart from the one below that the sparse terms index: kept in
+            // registers, where a sum in memory written in pieces of one width and read back
+            // in another makes the reads wait (7 % of the aerial step).
+            let mut out = Vector6::zeros();
             self.diagonal.add_symmetric_to(&mut out, nu);
             return out;
         }
+        let mut out = Vector6::zeros();
         self.lower.add_to(&mut out, nu);
         self.diagonal.add_to(&mut out, split(nu));
         self.upper.add_to(&mut out, nu);
