@@ -769,12 +769,14 @@ impl Vehicle {
         p.update(self, inputs);
         // The rule slot by slot, for as far as the search goes: no `Live` to build.
         let live = carried_from(self.live_slots(&p), x, |j| self.carry(&p, j));
-        self.step_prepared(tableau, t, h, x, (&p, live), &mut ChainScratch::zeros())
+        let scratch = &mut (ChainScratch::zeros(), SurfaceScratch::default());
+        self.step_prepared(tableau, t, h, x, (&p, live), scratch)
     }
 
     /// One step with prepared held inputs, updating the first `live` state slots, with the
-    /// integrator's working vectors in `scratch` (whatever they hold: the live slots'
-    /// derivative reads the live slots alone).
+    /// integrator's working vectors and the surfaces' section flows in `scratch` (whatever
+    /// they hold: the live slots' derivative reads the live slots alone, and each flow is
+    /// written before it is read).
     #[inline(always)]
     fn step_prepared(
         &self,
@@ -783,12 +785,11 @@ impl Vehicle {
         h: f64,
         x: &StateVector,
         (p, live): (&Prepared, usize),
-        scratch: &mut ChainScratch<STATE_DIM>,
+        (scratch, flows): &mut (ChainScratch<STATE_DIM>, SurfaceScratch),
     ) -> StateVector {
         let mut next = *x;
-        let mut flows = SurfaceScratch::default();
         let f = |_, xs: &StateVector, dx: &mut StateVector| {
-            self.derivative_with(xs, p, live, dx, &mut flows)
+            self.derivative_with(xs, p, live, dx, flows)
         };
         if live == IDX_AUX {
             // The rigid body alone (underwater with the rotors stopped, the usual case): a
@@ -994,8 +995,9 @@ pub struct Stepper<'v> {
     // last step went through the per-stage path).
     held: Option<Inputs>,
     live: Live,
-    // The integrator's stage slot and stage state, kept from step to step.
-    scratch: ChainScratch<STATE_DIM>,
+    // The integrator's stage slot and stage state, and the surfaces' section flows, kept
+    // from step to step.
+    scratch: (ChainScratch<STATE_DIM>, SurfaceScratch),
 }
 
 impl<'v> Stepper<'v> {
@@ -1006,7 +1008,7 @@ impl<'v> Stepper<'v> {
             prepared: Prepared::empty(),
             held: None,
             live: Live::all(),
-            scratch: ChainScratch::zeros(),
+            scratch: (ChainScratch::zeros(), SurfaceScratch::default()),
         }
     }
 
