@@ -9,7 +9,9 @@
 //! ```
 //!
 //! Arguments: `water` or `air`, the number of steps, and `fresh` to prepare the inputs at every
-//! step (`Vehicle::step_held`) instead of keeping them in a `Stepper` (the runner's path).
+//! step (`Vehicle::step_held`) instead of keeping them in a `Stepper` (the runner's path), or
+//! `stage` to take them at every stage (`Vehicle::step` with a closure, as the
+//! `*_stage_inputs` benches).
 //! Subtract a run of 0 steps (loading the vehicle) from an instruction count.
 
 use acutus::integrator::Method;
@@ -23,7 +25,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(n) => n.parse()?,
         None => 300_000,
     };
-    let fresh = args.get(2).is_some_and(|a| a == "fresh");
+    let mode = args.get(2).map_or("stepper", String::as_str);
+    if !["stepper", "fresh", "stage"].contains(&mode) {
+        return Err(format!("the mode must be fresh or stage, got {mode}").into());
+    }
     let path = acutus::fixtures::crate_dir().join("data/vehicles/acutus/vehicle.toml");
     let vehicle = acutus::config::load_vehicle(&path)?;
     let rk4 = Method::Rk4.tableau();
@@ -49,10 +54,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut sum = 0.0;
     let start = std::time::Instant::now();
     for _ in 0..steps {
-        let next = if fresh {
-            vehicle.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u))
-        } else {
-            stepper.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u))
+        let next = match mode {
+            "fresh" => vehicle.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u)),
+            "stage" => vehicle.step(&rk4, 1.0, h, black_box(&x), |_, _| black_box(u)),
+            _ => stepper.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u)),
         };
         // The whole state goes through black_box, as criterion's output does: no part of the
         // step may be left out for being unused.
@@ -61,7 +66,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let elapsed = start.elapsed();
     println!(
         "{medium}, {}: {:.1} ns per step over {steps} steps (checksum {sum})",
-        if fresh { "fresh inputs" } else { "stepper" },
+        match mode {
+            "fresh" => "fresh inputs",
+            "stage" => "inputs at every stage",
+            _ => "stepper",
+        },
         elapsed.as_nanos() as f64 / steps.max(1) as f64
     );
     x[0] = sum;

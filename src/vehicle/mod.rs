@@ -1058,10 +1058,10 @@ impl<'v> Stepper<'v> {
     {
         let v = self.vehicle;
         self.held = None;
-        let p = &mut self.prepared;
+        let (p, flows) = (&mut self.prepared, &mut self.scratch.1);
         let mut next = tableau.step_into(t, h, x, |ts, xs, dx| {
             p.update(v, &inputs(ts, xs));
-            v.derivative_into(xs, p, STATE_DIM, dx);
+            v.derivative_with(xs, p, STATE_DIM, dx, flows);
         });
         normalize_quaternion(&mut next);
         next
