@@ -962,7 +962,9 @@ impl Vehicle {
 /// a lag, the state slots that can change) while the inputs stay the same. The runner keeps
 /// one per run: scenario inputs change at breakpoints, not at every step, so most steps
 /// prepare nothing. The held step also keeps the integrator's stage slot and stage state, so
-/// that it neither zeroes nor copies them at each step.
+/// that it neither zeroes nor copies them at each step, and evaluates the control surfaces
+/// that take the in-plane evaluation two at a time in packed arithmetic (the first alone when
+/// their number is odd; each lane the one-at-a-time operations in their order).
 ///
 /// Results are those of [`Vehicle::step_held`] and [`Vehicle::step`], bit for bit (where a
 /// state is NaN, which NaN may differ: the compiler may order an operation's operands
