@@ -540,13 +540,13 @@ impl Vehicle {
             }
             Medium::Air if inputs.rotors_on => {
                 let mut p = Prepared::empty();
-                p.update(self, inputs);
+                p.update_for_one(self, inputs);
                 loads.rotors = self.rotor_wrench(x, &p, &w);
             }
             Medium::Air => {}
             Medium::Blend => {
                 let mut p = Prepared::empty();
-                p.update(self, inputs);
+                p.update_for_one(self, inputs);
                 let b = self.blend_terms(x, &p);
                 loads.coriolis = -b.coriolis;
                 loads.damping = -b.damping;
@@ -594,7 +594,7 @@ impl Vehicle {
     pub fn derivative(&self, x: &StateVector, inputs: &Inputs) -> StateVector {
         let mut dx = StateVector::zeros();
         let mut p = Prepared::empty();
-        p.update(self, inputs);
+        p.update_for_one(self, inputs);
         self.derivative_into(x, &p, STATE_DIM, &mut dx);
         dx
     }
@@ -1036,7 +1036,7 @@ impl<'v> Stepper<'v> {
             .as_ref()
             .is_some_and(|held| same_bits(held, inputs))
         {
-            self.prepared.update_with(v, inputs, true);
+            self.prepared.update(v, inputs);
             self.live = v.live(&self.prepared);
             self.held = Some(*inputs);
         }
@@ -1337,12 +1337,17 @@ impl Prepared {
     /// has not changed (bit for bit).
     #[inline]
     fn update(&mut self, v: &Vehicle, u: &Inputs) {
+        self.update_with(v, u, true);
+    }
+
+    /// [`Prepared::update`] for one evaluation of the derivative or the loads: without the
+    /// surfaces' packed pairs ([`PairPlan`]), which would cost more to make than they save.
+    #[inline]
+    fn update_for_one(&mut self, v: &Vehicle, u: &Inputs) {
         self.update_with(v, u, false);
     }
 
-    /// [`Prepared::update`], making the surfaces' packed pairs ([`PairPlan`]) too when `pairs`
-    /// is set: worth it where the preparation serves many steps (a [`Stepper`]'s held
-    /// inputs); a step that prepares its own inputs pays more to make them than they save.
+    /// [`Prepared::update`], with the pairs made when `pairs` is set.
     #[inline]
     fn update_with(&mut self, v: &Vehicle, u: &Inputs, pairs: bool) {
         let had_poses = self.wet;
@@ -1542,9 +1547,10 @@ mod tests {
             deflections in prop::array::uniform3(prop_oneof![Just(0.0), Just(-0.0), -0.8f64..0.8]),
             still in any::<bool>(),
         ) {
-            // A Stepper's held step evaluates the surfaces in packed pairs; Vehicle::step_held
-            // one at a time. Bit for bit the same, for every way the vehicle's surfaces pair
-            // up, at random states (or a still body: zero flow on every plate).
+            // The stepping paths evaluate the surfaces in packed pairs; Vehicle::derivative one
+            // at a time. A step must be the tableau's step of the derivative bit for bit, for
+            // every way the vehicle's surfaces pair up, at random states (or a still body:
+            // zero flow on every plate).
             let rk4 = Method::Rk4.tableau();
             for (name, v) in pairing_variants() {
                 let mut x = StateVector::from_fn(|i, _| if i < 13 && !still { state[i] } else { 0.0 });
@@ -1557,9 +1563,12 @@ mod tests {
                 let mut stepper = Stepper::new(&v);
                 let paired = stepper.step_held(&rk4, 0.0, 0.01, &x, &u);
                 prop_assert!(stepper.prepared.pairs.is_some(), "{}: no pairs", name);
-                let single = v.step_held(&rk4, 0.0, 0.01, &x, &u);
+                let fresh = v.step_held(&rk4, 0.0, 0.01, &x, &u);
+                let mut single = rk4.step(0.0, 0.01, &x, |_, xs| v.derivative(xs, &u));
+                normalize_quaternion(&mut single);
                 let bits = |s: &StateVector| s.map(f64::to_bits);
                 prop_assert_eq!(bits(&paired), bits(&single), "{}", name);
+                prop_assert_eq!(bits(&fresh), bits(&single), "{}", name);
             }
         }
     }
