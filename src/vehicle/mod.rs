@@ -1334,7 +1334,8 @@ impl Prepared {
     }
 
     /// Prepares `u` in place, keeping the surface poses already held for a deflection that
-    /// has not changed (bit for bit).
+    /// has not changed (bit for bit), and making the surfaces' packed pairs ([`PairPlan`])
+    /// whenever a pose changes: for the stepping paths, whose derivative runs at every stage.
     #[inline]
     fn update(&mut self, v: &Vehicle, u: &Inputs) {
         self.update_with(v, u, true);
@@ -1486,14 +1487,7 @@ mod tests {
 
     /// The shipped vehicle with `from` replaced by `to` in its TOML.
     fn acutus_edited(from: &str, to: &str) -> Vehicle {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("data/vehicles/acutus/vehicle.toml");
-        let text = std::fs::read_to_string(&path)
-            .expect("the shipped vehicle")
-            .replace(from, to);
-        let src = crate::config::Source::from_text(&path, text);
-        let cfg: crate::config::VehicleConfig = src.parse().expect("parses");
-        cfg.build(&src).expect("builds")
+        acutus_text(|t| t.replace(from, to))
     }
 
     /// The shipped vehicle's text with `edit` applied, built.
