@@ -5,7 +5,8 @@
 
 use acutus::fixtures;
 use acutus::integrator::Method;
-use acutus::vehicle::{Inputs, Stepper};
+use acutus::stepping::Stepper;
+use acutus::vehicle::Inputs;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector6;
 use std::hint::black_box;
@@ -25,9 +26,10 @@ fn single_steps(c: &mut Criterion) {
     let x = fixtures::cylinder_in_motion();
     for (name, m) in [("step/rk4", Method::Rk4), ("step/bs3", Method::Bs3)] {
         let tab = m.tableau();
+        let mut stepper = Stepper::new(&vehicle);
         c.bench_function(name, |b| {
             b.iter(|| {
-                vehicle.step(
+                stepper.step_staged(
                     &tab,
                     black_box(1.0),
                     black_box(0.01),
@@ -63,8 +65,9 @@ fn many_steps(c: &mut Criterion) {
             b.iter(|| {
                 let h = 0.01;
                 let mut x = black_box(x0);
+                let mut stepper = Stepper::new(&vehicle);
                 for k in 0..100_000 {
-                    x = vehicle.step(&tab, k as f64 * h, h, &x, |_, _| black_box(u));
+                    x = stepper.step_staged(&tab, k as f64 * h, h, &x, |_, _| black_box(u));
                 }
                 x
             })
@@ -76,7 +79,7 @@ fn many_steps(c: &mut Criterion) {
 /// The corrected Acutus (`data/vehicles/acutus`): one RK4 step underwater (hull, three control
 /// surfaces, thruster) at 2 m/s with the rudder and flaps deflected, and one in the air (four
 /// rotors with motor lag and gyroscopic torque; the controller tick is not included): with
-/// the inputs prepared afresh (`Vehicle::step_held`), through a `Stepper` kept across steps
+/// the inputs prepared afresh (a new `Stepper` for each step), through a `Stepper` kept across steps
 /// (the runner's path), and through the per-stage closure.
 fn acutus_steps(c: &mut Criterion) {
     let path =
@@ -88,19 +91,22 @@ fn acutus_steps(c: &mut Criterion) {
     let mut water = Inputs::default();
     water.surfaces_rad[..3].copy_from_slice(&[0.2, -0.05, -0.05]);
     water.thrusters_v[0] = 12.0;
-    // Inputs held over the step (the scenarios' default, `Vehicle::step_held`), and the same
-    // inputs through the per-stage closure of `Vehicle::step` (input_timing = "stage").
+    // Inputs held over the step (the scenarios' default, `Stepper::step`), and the same
+    // inputs through the per-stage closure of `Stepper::step_staged` (input_timing = "stage").
     c.bench_function("step/acutus_underwater_rk4", |b| {
-        b.iter(|| vehicle.step_held(&tab, 1.0, 0.01, black_box(&x), black_box(&water)))
+        b.iter(|| Stepper::new(&vehicle).step(&tab, 1.0, 0.01, black_box(&x), black_box(&water)))
     });
     // As the runner steps: one `Stepper` for the run, the inputs unchanged since the previous
     // step (scenario inputs change at breakpoints), so nothing is prepared again.
     let mut stepper = Stepper::new(&vehicle);
     c.bench_function("step/acutus_underwater_rk4_stepper", |b| {
-        b.iter(|| stepper.step_held(&tab, 1.0, 0.01, black_box(&x), black_box(&water)))
+        b.iter(|| stepper.step(&tab, 1.0, 0.01, black_box(&x), black_box(&water)))
     });
     c.bench_function("step/acutus_underwater_rk4_stage_inputs", |b| {
-        b.iter(|| vehicle.step(&tab, 1.0, 0.01, black_box(&x), |_, _| black_box(water)))
+        b.iter(|| {
+            Stepper::new(&vehicle)
+                .step_staged(&tab, 1.0, 0.01, black_box(&x), |_, _| black_box(water))
+        })
     });
     let mut air = Inputs {
         medium: acutus::vehicle::Medium::Air,
@@ -109,13 +115,16 @@ fn acutus_steps(c: &mut Criterion) {
     };
     air.rotors_rad_s[..4].copy_from_slice(&[540.0, 560.0, 550.0, 545.0]);
     c.bench_function("step/acutus_air_rk4", |b| {
-        b.iter(|| vehicle.step_held(&tab, 1.0, 0.004, black_box(&x), black_box(&air)))
+        b.iter(|| Stepper::new(&vehicle).step(&tab, 1.0, 0.004, black_box(&x), black_box(&air)))
     });
     c.bench_function("step/acutus_air_rk4_stepper", |b| {
-        b.iter(|| stepper.step_held(&tab, 1.0, 0.004, black_box(&x), black_box(&air)))
+        b.iter(|| stepper.step(&tab, 1.0, 0.004, black_box(&x), black_box(&air)))
     });
     c.bench_function("step/acutus_air_rk4_stage_inputs", |b| {
-        b.iter(|| vehicle.step(&tab, 1.0, 0.004, black_box(&x), |_, _| black_box(air)))
+        b.iter(|| {
+            Stepper::new(&vehicle)
+                .step_staged(&tab, 1.0, 0.004, black_box(&x), |_, _| black_box(air))
+        })
     });
 }
 

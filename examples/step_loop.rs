@@ -9,13 +9,14 @@
 //! ```
 //!
 //! Arguments: `water` or `air`, the number of steps, and `fresh` to prepare the inputs at every
-//! step (`Vehicle::step_held`) instead of keeping them in a `Stepper` (the runner's path), or
-//! `stage` to take them at every stage (`Vehicle::step` with a closure, as the
+//! step (a new `Stepper` each step) instead of keeping one `Stepper` (the runner's path), or
+//! `stage` to take them at every stage (`Stepper::step_staged` with a closure, as the
 //! `*_stage_inputs` benches).
 //! Subtract a run of 0 steps (loading the vehicle) from an instruction count.
 
 use acutus::integrator::Method;
-use acutus::vehicle::{Inputs, Medium, Stepper};
+use acutus::stepping::Stepper;
+use acutus::vehicle::{Inputs, Medium};
 use std::hint::black_box;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -55,9 +56,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let start = std::time::Instant::now();
     for _ in 0..steps {
         let next = match mode {
-            "fresh" => vehicle.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u)),
-            "stage" => vehicle.step(&rk4, 1.0, h, black_box(&x), |_, _| black_box(u)),
-            _ => stepper.step_held(&rk4, 1.0, h, black_box(&x), black_box(&u)),
+            "fresh" => Stepper::new(&vehicle).step(&rk4, 1.0, h, black_box(&x), black_box(&u)),
+            "stage" => {
+                Stepper::new(&vehicle).step_staged(&rk4, 1.0, h, black_box(&x), |_, _| black_box(u))
+            }
+            _ => stepper.step(&rk4, 1.0, h, black_box(&x), black_box(&u)),
         };
         // The whole state goes through black_box, as criterion's output does: no part of the
         // step may be left out for being unused.

@@ -26,8 +26,8 @@
 //! Each term is a type of its own: [`rigid_body::RigidBody`] (M_RB, C_RB),
 //! [`hydro::AddedMass`] (M_A, C_A), [`hydro::Damping`] (D), [`hydro::Restoring`] (g), combined
 //! in [`vehicle::Hull`]. The derivative [`vehicle::Vehicle::derivative`] is pure and does not
-//! allocate; [`integrator`] advances it with an explicit Runge-Kutta method given by its Butcher
-//! tableau; [`scenario::simulate`] is the fixed-step runner.
+//! allocate; [`stepping::Stepper`] advances it with an explicit Runge-Kutta method given by its
+//! Butcher tableau ([`integrator`]); [`scenario::simulate`] is the fixed-step runner.
 //!
 //! ## Units
 //! SI everywhere inside (m, s, kg, rad, N, N·m). Input-file keys, public fields and CSV
@@ -53,21 +53,17 @@
 //! ```
 //! use acutus::fixtures;
 //! use acutus::integrator::Method;
+//! use acutus::stepping::Stepper;
 //! use acutus::vehicle::Inputs;
 //! // A positively buoyant cylinder released at rest at 10 m depth rises.
 //! let vehicle = fixtures::buoyant_cylinder();
 //! let mut x = fixtures::at_rest_at_depth(10.0);
 //! let rk4 = Method::Rk4.tableau();
+//! let mut stepper = Stepper::new(&vehicle);
 //! for k in 0..100 {
-//!     // Inputs that may change from stage to stage come from a closure of (t, x) ...
-//!     x = vehicle.step(&rk4, k as f64 * 0.01, 0.01, &x, |_, _| Inputs::default());
+//!     // Inputs held over each step; `step_staged` takes them from a closure of (t, x).
+//!     x = stepper.step(&rk4, k as f64 * 0.01, 0.01, &x, &Inputs::default());
 //! }
-//! // ... inputs held over a step take the cheaper `step_held`, with the same result.
-//! let held = vehicle.step_held(&rk4, 1.0, 0.01, &x, &Inputs::default());
-//! assert_eq!(held, vehicle.step(&rk4, 1.0, 0.01, &x, |_, _| Inputs::default()));
-//! // A loop of steps keeps one `Stepper`, which prepares held inputs only when they change.
-//! let mut stepper = acutus::vehicle::Stepper::new(&vehicle);
-//! assert_eq!(stepper.step_held(&rk4, 1.0, 0.01, &x, &Inputs::default()), held);
 //! assert!(x[2] < 10.0); // z decreased: it moved up
 //! ```
 
@@ -87,6 +83,7 @@ pub mod output;
 pub mod reproduce;
 pub mod rigid_body;
 pub mod scenario;
+pub mod stepping;
 pub mod vehicle;
 
 pub use error::{Error, Result};

@@ -9,6 +9,7 @@ use acutus::fixtures;
 use acutus::integrator::Method;
 use acutus::output::OutputError;
 use acutus::scenario::{Observer, PiecewiseLinear, RunSettings, Sample, Schedule, simulate};
+use acutus::stepping::Stepper;
 use acutus::vehicle::{Inputs, StateVector};
 use nalgebra::Vector6;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -79,14 +80,20 @@ fn vehicle_step_allocates_nothing() {
     for m in Method::ALL {
         let tab = m.tableau();
         // Warm-up: anything lazily initialised (none expected) happens here, not below.
-        let mut x = vehicle.step(&tab, 0.0, h, &x0, |_, _| Inputs::default());
+        let mut x = Stepper::new(&vehicle).step_staged(&tab, 0.0, h, &x0, |_, _| Inputs::default());
         let (n, x_end) = allocations_in(|| {
             for k in 0..10_000 {
                 let wrench_b = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.1 * (k % 7) as f64);
-                x = vehicle.step(&tab, k as f64 * h, h, black_box(&x), |_, _| Inputs {
-                    wrench_b,
-                    ..Inputs::default()
-                });
+                x = Stepper::new(&vehicle).step_staged(
+                    &tab,
+                    k as f64 * h,
+                    h,
+                    black_box(&x),
+                    |_, _| Inputs {
+                        wrench_b,
+                        ..Inputs::default()
+                    },
+                );
             }
             x
         });
@@ -101,7 +108,7 @@ fn vehicle_step_allocates_nothing() {
                     wrench_b: Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.1 * (k % 7) as f64),
                     ..Inputs::default()
                 };
-                x = vehicle.step_held(&tab, k as f64 * h, h, black_box(&x), &u);
+                x = Stepper::new(&vehicle).step(&tab, k as f64 * h, h, black_box(&x), &u);
             }
             x
         });

@@ -6,6 +6,7 @@
 #![no_main]
 
 use acutus::actuators::{MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS};
+use acutus::stepping::Stepper;
 use acutus::config::{Source, VehicleConfig};
 use acutus::fixtures::at_rest_at_depth;
 use acutus::integrator::Method;
@@ -72,7 +73,7 @@ fn evaluate(vehicle: &Vehicle) {
     for (x, inputs) in cases {
         let dx = vehicle.derivative(&x, &inputs);
         std::hint::black_box(dx);
-        let next = vehicle.step(&rk4, 0.0, 0.01, &x, |_, _| inputs);
+        let next = Stepper::new(&vehicle).step_staged(&rk4, 0.0, 0.01, &x, |_, _| inputs);
         std::hint::black_box(next);
     }
 }

@@ -122,7 +122,7 @@ struct HingeRotation {
 }
 
 /// An angle φ (rad) with its sine and cosine: one `sin_cos` per angle, shared by every use of
-/// it (the chord and the lever arm; across the stages of a step, see `Vehicle::step`).
+/// it (the chord and the lever arm; across the stages of a step, see `Stepper::step_staged`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Turn {
     angle: f64,

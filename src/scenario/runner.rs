@@ -4,7 +4,8 @@
 use crate::config::InputTiming;
 use crate::integrator::{ButcherTableau, Method};
 use crate::output::OutputError;
-use crate::vehicle::{Inputs, State, StateVector, Stepper, Vehicle};
+use crate::stepping::Stepper;
+use crate::vehicle::{Inputs, State, StateVector, Vehicle};
 
 /// Settings of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -278,9 +279,9 @@ fn advance<D: Driver>(
     match timing {
         InputTiming::Held => {
             let u = driver.inputs(t, x);
-            stepper.step_held(tableau, t, h, x, &u)
+            stepper.step(tableau, t, h, x, &u)
         }
-        InputTiming::Stage => stepper.step(tableau, t, h, x, |ts, xs| {
+        InputTiming::Stage => stepper.step_staged(tableau, t, h, x, |ts, xs| {
             if ts > t {
                 driver.inputs_before(ts, xs)
             } else {

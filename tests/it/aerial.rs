@@ -3,6 +3,7 @@
 
 use acutus::config::{Overrides, load_vehicle};
 use acutus::scenario::{CaseResult, Scenario};
+use acutus::stepping::Stepper;
 use acutus::vehicle::{IDX_ROTOR, Inputs, Medium, State, Vehicle};
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -69,8 +70,9 @@ fn free_fall_with_rotors_off_follows_the_quadratic_drag_closed_form() {
     let rk4 = acutus::integrator::Method::Rk4.tableau();
     let mut x = State::at_rest(Vector3::new(0.0, 0.0, -100.0), Default::default()).to_vector();
     let h = 0.001;
+    let mut stepper = Stepper::new(&v);
     for k in 0..3000 {
-        x = v.step(&rk4, k as f64 * h, h, &x, |_, _| air());
+        x = stepper.step_staged(&rk4, k as f64 * h, h, &x, |_, _| air());
     }
     let want = vt * (g * 3.0 / vt).tanh();
     // RK4 at 1 ms on a smooth scalar ODE: error ~1e-12 m/s; 1e-9 leaves margin.

@@ -11,6 +11,7 @@ use acutus::rigid_body::RigidBody;
 use acutus::scenario::{
     Observer, PiecewiseLinear, RunSettings, Sample, Schedule, StopReason, simulate,
 };
+use acutus::stepping::Stepper;
 use acutus::vehicle::{
     Hull, IDX_POS, IDX_QUAT, IDX_RATE, IDX_VEL, Inputs, State, StateVector, Vehicle,
 };
@@ -21,8 +22,9 @@ use nalgebra::{Vector3, Vector6};
 fn run_free(vehicle: &Vehicle, method: Method, h: f64, n: usize, x0: &StateVector) -> StateVector {
     let tableau = method.tableau();
     let mut x = *x0;
+    let mut stepper = Stepper::new(vehicle);
     for k in 0..n {
-        x = vehicle.step(&tableau, k as f64 * h, h, &x, |_, _| Inputs::default());
+        x = stepper.step_staged(&tableau, k as f64 * h, h, &x, |_, _| Inputs::default());
     }
     x
 }
@@ -156,8 +158,9 @@ fn torque_free_body_conserves_energy_and_angular_momentum() {
     let mut x = x0;
     let (mut max_de, mut max_dl_body, mut max_dl_world) = (0.0f64, 0.0f64, 0.0f64);
     let mut min_q = f64::INFINITY;
+    let mut stepper = Stepper::new(&vehicle);
     for k in 0..n {
-        x = vehicle.step(&rk4, k as f64 * h, h, &x, |_, _| Inputs::default());
+        x = stepper.step_staged(&rk4, k as f64 * h, h, &x, |_, _| Inputs::default());
         let w: Vector3<f64> = x.fixed_rows::<3>(IDX_RATE).into_owned();
         max_de = max_de.max((energy(&x) - e0).abs() / e0);
         max_dl_body = max_dl_body.max(((inertia * w).norm() - l0.norm()).abs() / l0.norm());

@@ -9,6 +9,7 @@ use acutus::output::OutputError;
 use acutus::scenario::{
     Driver, Observer, PiecewiseLinear, RunSettings, Sample, Schedule, simulate,
 };
+use acutus::stepping::Stepper;
 use acutus::vehicle::{IDX_VEL, Inputs, State, StateVector};
 use nalgebra::{SVector, Vector1, Vector2, Vector3, Vector6};
 use std::cell::Cell;
@@ -88,7 +89,7 @@ fn observed_order_with_explicit_time_dependence() {
 
 #[test]
 fn observed_order_on_the_full_vehicle_surge_decay() {
-    // Through Vehicle::step (M⁻¹, damping, kinematics, quaternion renormalisation): surge decay
+    // Through Stepper::step_staged (M⁻¹, damping, kinematics, quaternion renormalisation): surge decay
     // with τ = (m + X_u̇)/X_u = 0.5 s against u₀ e^{-t/τ} at t = 2 s.
     let (m, x_udot, x_u) = (4.0, 1.0, 10.0);
     let vehicle = fixtures::surge_decay_body(m, x_udot, x_u);
@@ -103,8 +104,9 @@ fn observed_order_on_the_full_vehicle_surge_decay() {
     let run = |tab: &ButcherTableau, n: usize| {
         let h = t_end / n as f64;
         let mut x = x0;
+        let mut stepper = Stepper::new(&vehicle);
         for k in 0..n {
-            x = vehicle.step(tab, k as f64 * h, h, &x, |_, _| Inputs::default());
+            x = stepper.step_staged(tab, k as f64 * h, h, &x, |_, _| Inputs::default());
         }
         (x[IDX_VEL] - exact).abs()
     };
@@ -125,9 +127,9 @@ fn derivative_calls_per_step_through_the_vehicle() {
     for (m, stages) in Method::ALL.into_iter().zip([1usize, 2, 3, 4]) {
         let tab = m.tableau();
         assert_eq!(tab.stages, stages, "{m}");
-        // Vehicle::step calls the inputs closure exactly once per derivative evaluation.
+        // Stepper::step_staged calls the inputs closure exactly once per derivative evaluation.
         let mut times = Vec::new();
-        vehicle.step(&tab, t, h, &x, |ts, _| {
+        Stepper::new(&vehicle).step_staged(&tab, t, h, &x, |ts, _| {
             times.push(ts);
             Inputs::default()
         });

@@ -7,6 +7,7 @@ use acutus::hydro::{AddedMass, Damping, Restoring};
 use acutus::integrator::Method;
 use acutus::math::{Attitude, EulerZyx};
 use acutus::rigid_body::RigidBody;
+use acutus::stepping::Stepper;
 use acutus::vehicle::{Hull, IDX_QUAT, Inputs, State};
 use approx::assert_relative_eq;
 use nalgebra::{Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector3, Vector6};
@@ -145,10 +146,11 @@ proptest! {
         let mut x = s.to_vector();
         let rk4 = Method::Rk4.tableau();
         let h = 0.01;
+        let mut stepper = Stepper::new(&vehicle);
         for k in 0..1000 {
-            x = vehicle.step(&rk4, k as f64 * h, h, &x, |_, _| Inputs::default());
+            x = stepper.step_staged(&rk4, k as f64 * h, h, &x, |_, _| Inputs::default());
         }
-        // The raw integrated quaternion, not re-normalised here: without Vehicle::step's
+        // The raw integrated quaternion, not re-normalised here: without Stepper::step's
         // renormalisation RK4 would let |q| drift by ~N (h|ω|)⁵/120 ≈ 2e-8 at these rates,
         // which the 1e-14 tolerances below would catch.
         let q = Quaternion::new(x[IDX_QUAT], x[IDX_QUAT + 1], x[IDX_QUAT + 2], x[IDX_QUAT + 3]);

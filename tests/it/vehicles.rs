@@ -7,6 +7,7 @@ use acutus::config::{Overrides, load_vehicle};
 use acutus::hydro::worst_dissipation;
 use acutus::math::{Attitude, EulerZyx};
 use acutus::scenario::{ActuatorSchedule, Schedule, Signal, TrackMetrics, simulate};
+use acutus::stepping::Stepper;
 use acutus::vehicle::{Inputs, State, Vehicle};
 use nalgebra::{Vector3, Vector6};
 use std::path::{Path, PathBuf};
@@ -392,8 +393,9 @@ fn thruster_lag_is_first_order() {
     inputs.thrusters_v[0] = 12.0;
     let rk4 = acutus::integrator::Method::Rk4.tableau();
     let h = 0.001;
+    let mut stepper = Stepper::new(&v);
     for k in 0..80 {
-        x = v.step(&rk4, k as f64 * h, h, &x, |_, _| inputs);
+        x = stepper.step_staged(&rk4, k as f64 * h, h, &x, |_, _| inputs);
     }
     // After one time constant the applied voltage is V (1 - e^-1); RK4 at h = tau/80 is exact
     // to ~1e-9 V on this linear equation.

@@ -1,0 +1,161 @@
+//! The inputs of one derivative worked out on the vehicle ([`Prepared`]): the commands
+//! clamped to their ranges, each control surface's pose at its deflection, the wrench of each
+//! thruster without a lag and the part of τ the state does not change. Values are those the
+//! derivative would compute from the raw [`Inputs`], bit for bit.
+
+use super::surfaces::PairPlan;
+use super::{CONTROL_DIM, IDX_ROTOR, Inputs, Medium, StateVector, Vehicle};
+use crate::actuators::{
+    ControlSurface, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, SurfacePose, Thruster,
+};
+use nalgebra::Vector6;
+
+/// The inputs of one derivative with what depends on them alone worked out: the commands
+/// clamped to their ranges, each control surface's pose at its deflection
+/// ([`ControlSurface::pose`]) and the wrench of each thruster without a lag. Built once per
+/// change of the held inputs by a [`crate::stepping::Stepper`], once per stage when the inputs
+/// are taken stage by stage (reusing the surface poses while a deflection stays the same), and
+/// once per call by [`Vehicle::derivative`] and [`Vehicle::loads`]. Values are those the derivative would compute from the raw inputs, bit
+/// for bit.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Prepared {
+    pub(crate) medium: Medium,
+    pub(crate) frozen: bool,
+    pub(crate) rotors_on: bool,
+    pub(crate) wrench_b: Vector6<f64>,
+    pub(crate) wrench_n: Vector6<f64>,
+    // Filled when the surfaces and thrusters can act (medium water or blend).
+    pub(crate) wet: bool,
+    // Some for a vehicle with surfaces once prepared wet: none to fill (1.7 kB) in air or for
+    // a vehicle without surfaces.
+    pub(crate) surfaces: Option<[SurfacePose; MAX_SURFACES]>,
+    // The surfaces in packed pairs, when every one takes the in-plane evaluation (and there
+    // are at least two): made from the poses whenever one changes.
+    pub(crate) pairs: Option<PairPlan>,
+    pub(crate) thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
+    // Underwater (medium water only), the part of τ the state does not change, when there is
+    // one: the body-frame external wrench plus every thruster's (none lagged, no NED wrench).
+    pub(crate) held_wrench: Option<Vector6<f64>>,
+    pub(crate) thrusters_v: [f64; MAX_THRUSTERS],
+    pub(crate) rotors_rad_s: [f64; MAX_ROTORS],
+    pub(crate) control_dot: [f64; CONTROL_DIM],
+}
+
+impl Prepared {
+    /// Nothing prepared yet.
+    #[inline(always)]
+    pub(crate) fn empty() -> Self {
+        Self {
+            medium: Medium::Water,
+            frozen: false,
+            rotors_on: false,
+            wrench_b: Vector6::zeros(),
+            wrench_n: Vector6::zeros(),
+            wet: false,
+            surfaces: None,
+            pairs: None,
+            thruster_wrench: [Vector6::zeros(); MAX_THRUSTERS],
+            held_wrench: None,
+            thrusters_v: [0.0; MAX_THRUSTERS],
+            rotors_rad_s: [0.0; MAX_ROTORS],
+            control_dot: [0.0; CONTROL_DIM],
+        }
+    }
+
+    /// Prepares `u` in place, keeping the surface poses already held for a deflection that
+    /// has not changed (bit for bit), and making the surfaces' packed pairs ([`PairPlan`])
+    /// whenever a pose changes: for the stepping paths, whose derivative runs at every stage.
+    #[inline]
+    pub(crate) fn update(&mut self, v: &Vehicle, u: &Inputs) {
+        self.update_with(v, u, true);
+    }
+
+    /// [`Prepared::update`] for one evaluation of the derivative or the loads: without the
+    /// surfaces' packed pairs ([`PairPlan`]), which would cost more to make than they save.
+    #[inline]
+    pub(crate) fn update_for_one(&mut self, v: &Vehicle, u: &Inputs) {
+        self.update_with(v, u, false);
+    }
+
+    /// [`Prepared::update`], with the pairs made when `pairs` is set.
+    #[inline]
+    fn update_with(&mut self, v: &Vehicle, u: &Inputs, pairs: bool) {
+        let had_poses = self.wet;
+        self.medium = u.medium;
+        self.frozen = u.frozen;
+        self.rotors_on = u.rotors_on;
+        self.wrench_b = u.wrench_b;
+        self.wrench_n = u.wrench_n;
+        self.wet = u.medium != Medium::Air;
+        self.control_dot = u.control_dot;
+        for (k, t) in v.thrusters.iter().enumerate() {
+            self.thrusters_v[k] = t.clamp(u.thrusters_v[k]);
+        }
+        for (k, r) in v.aerial.rotors.iter().enumerate() {
+            self.rotors_rad_s[k] = r.clamp(u.rotors_rad_s[k]);
+        }
+        if self.wet {
+            if !v.surfaces.is_empty() {
+                let had_poses = had_poses && self.surfaces.is_some();
+                let poses = self
+                    .surfaces
+                    .get_or_insert_with(|| [SurfacePose::default(); MAX_SURFACES]);
+                let mut changed = !had_poses;
+                for (k, s) in v.surfaces.iter().enumerate() {
+                    let delta = s.clamp(u.surfaces_rad[k]);
+                    let pose = &mut poses[k];
+                    if !(had_poses && pose.delta_rad().to_bits() == delta.to_bits()) {
+                        *pose = s.pose(delta, ControlSurface::sin_cos(delta));
+                        changed = true;
+                    }
+                }
+                if !pairs {
+                    self.pairs = None;
+                } else if changed || self.pairs.is_none() {
+                    // Made in place: the plan is 1.3 kB, and returned by value it was copied.
+                    let plan = self.pairs.get_or_insert_with(PairPlan::empty);
+                    if !plan.make(v, poses) {
+                        self.pairs = None;
+                    }
+                }
+            }
+            for (k, t) in v.thrusters.iter().enumerate() {
+                if t.time_constant_s() <= 0.0 {
+                    self.thruster_wrench[k] = t.wrench(self.thrusters_v[k]);
+                }
+            }
+        }
+        let held = u.medium == Medium::Water
+            && u.wrench_n == Vector6::zeros()
+            && v.thrusters.iter().all(|t| t.time_constant_s() <= 0.0);
+        self.held_wrench = held.then(|| {
+            let thrusters = &self.thruster_wrench[..v.thrusters.len()];
+            thrusters.iter().fold(u.wrench_b, |sum, w| sum + w)
+        });
+    }
+
+    /// Thruster k's wrench: at its lagged voltage (a state) or its clamped command.
+    #[inline]
+    pub(super) fn thruster_wrench(&self, t: &Thruster, k: usize, x: &StateVector) -> Vector6<f64> {
+        if t.time_constant_s() > 0.0 {
+            t.wrench(x[Vehicle::thruster_state_index(k)])
+        } else {
+            self.thruster_wrench[k]
+        }
+    }
+
+    /// Rotor k's speed: its lagged state or its clamped command, rad/s.
+    #[inline]
+    pub(super) fn rotor_speed(&self, r: &Rotor, k: usize, x: &StateVector) -> f64 {
+        if r.time_constant_s() > 0.0 {
+            x[IDX_ROTOR + k]
+        } else {
+            self.rotors_rad_s[k]
+        }
+    }
+
+    /// How many surfaces the prepared inputs evaluate two at a time (0 without pairs).
+    pub(crate) fn paired_surfaces(&self) -> usize {
+        self.pairs.as_ref().map_or(0, |plan| 2 * plan.len)
+    }
+}
