@@ -8,10 +8,13 @@
 
 use acutus::actuators::{ControlSurface, SurfaceKind, Thruster};
 use acutus::config::InputTiming;
+use acutus::hydro::RestoringParams;
 use acutus::hydro::{AddedMass, Damping, Restoring};
 use acutus::integrator::Method;
 use acutus::math::{EulerZyx, Extrapolation, Table};
+use acutus::rigid_body::Coriolis;
 use acutus::rigid_body::RigidBody;
+use acutus::rigid_body::RigidBodyParams;
 use acutus::scenario::{
     ActuatorSchedule, NoObserver, RunSettings, Signal, TurningCircle, simulate,
 };
@@ -23,16 +26,16 @@ use std::path::Path;
 pub fn vehicle() -> Vehicle {
     let env = Environment::default();
     let (m, l, r) = (20.0, 1.2, 0.075);
-    let rb = RigidBody::new(
-        m,
-        Vector3::new(0.0, 0.0, 0.01),
-        Matrix3::from_diagonal(&Vector3::new(
+    let rb = RigidBody::new(RigidBodyParams {
+        mass_kg: m,
+        r_g_m: Vector3::new(0.0, 0.0, 0.01),
+        inertia_cg_kg_m2: Matrix3::from_diagonal(&Vector3::new(
             0.5 * m * r * r,
             m * l * l / 12.0,
             m * l * l / 12.0,
         )),
-        true,
-    );
+        coriolis: Coriolis::Included,
+    });
     let a = env.water_density_kg_m3 * std::f64::consts::PI * r * r * l; // strip theory
     let m_a = Matrix6::from_diagonal(&Vector6::new(
         0.05 * a,
@@ -47,9 +50,19 @@ pub fn vehicle() -> Vehicle {
         Matrix6::from_diagonal(&Vector6::new(4.0, 60.0, 60.0, 0.1, 8.0, 8.0)),
     );
     let w = m * env.gravity_m_s2;
-    let restoring = Restoring::new(w, w, Vector3::new(0.0, 0.0, 0.01), Vector3::zeros());
-    let hull = Hull::new(rb, AddedMass::new(m_a, true), damping, restoring)
-        .expect("M is positive definite");
+    let restoring = Restoring::new(RestoringParams {
+        weight_n: w,
+        buoyancy_n: w,
+        r_g_m: Vector3::new(0.0, 0.0, 0.01),
+        r_b_m: Vector3::zeros(),
+    });
+    let hull = Hull::new(
+        rb,
+        AddedMass::new(m_a, Coriolis::Included),
+        damping,
+        restoring,
+    )
+    .expect("M is positive definite");
     // A flat-plate lift curve in degrees: C_L = 1.8 sin α cos α, C_D = 0.02 + 1.8 sin² α.
     let alpha: Vec<f64> = (0..=90).map(|d| (d as f64).to_radians()).collect();
     let table = Table::from_columns(

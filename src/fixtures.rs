@@ -1,9 +1,12 @@
 //! Reference problems shared by the tests and the benches: small vehicles whose motion has a
 //! closed form, so a wrong term shows up as a wrong number.
 
+use crate::hydro::RestoringParams;
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::math::EulerZyx;
+use crate::rigid_body::Coriolis;
 use crate::rigid_body::RigidBody;
+use crate::rigid_body::RigidBodyParams;
 use crate::vehicle::{Environment, Hull, State, StateVector, Vehicle};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -22,12 +25,12 @@ pub fn buoyant_cylinder() -> Vehicle {
     let (r, l) = (0.06f64, 1.0f64);
     let ixx = 0.5 * m * r * r;
     let iyy = m * (3.0 * r * r + l * l) / 12.0;
-    let rb = RigidBody::new(
-        m,
-        Vector3::zeros(),
-        Matrix3::from_diagonal(&Vector3::new(ixx, iyy, iyy)),
-        true,
-    );
+    let rb = RigidBody::new(RigidBodyParams {
+        mass_kg: m,
+        r_g_m: Vector3::zeros(),
+        inertia_cg_kg_m2: Matrix3::from_diagonal(&Vector3::new(ixx, iyy, iyy)),
+        coriolis: Coriolis::Included,
+    });
     let a = env.water_density_kg_m3 * std::f64::consts::PI * r * r * l;
     let m_a = Matrix6::from_diagonal(&Vector6::new(
         0.1 * a,
@@ -42,28 +45,38 @@ pub fn buoyant_cylinder() -> Vehicle {
         Matrix6::from_diagonal(&Vector6::new(3.0, 40.0, 40.0, 0.1, 4.0, 4.0)),
     );
     let w = m * env.gravity_m_s2;
-    let restoring = Restoring::new(
-        w,
-        w + CYLINDER_NET_BUOYANCY_N,
-        Vector3::zeros(),
-        Vector3::new(0.0, 0.0, -0.01),
-    );
-    let hull =
-        Hull::new(rb, AddedMass::new(m_a, true), damping, restoring).expect("fixture M is SPD");
+    let restoring = Restoring::new(RestoringParams {
+        weight_n: w,
+        buoyancy_n: w + CYLINDER_NET_BUOYANCY_N,
+        r_g_m: Vector3::zeros(),
+        r_b_m: Vector3::new(0.0, 0.0, -0.01),
+    });
+    let hull = Hull::new(
+        rb,
+        AddedMass::new(m_a, Coriolis::Included),
+        damping,
+        restoring,
+    )
+    .expect("fixture M is SPD");
     Vehicle::new("buoyant cylinder", env, hull)
 }
 
 /// A free rigid body with asymmetric inertia (Ixx ≠ Iyy ≠ Izz), no added mass, no damping,
 /// W = B acting at the same point: the torque-free Euler top.
 pub fn torque_free_body() -> Vehicle {
-    let rb = RigidBody::new(
-        3.0,
-        Vector3::zeros(),
-        Matrix3::from_diagonal(&Vector3::new(0.2, 0.5, 0.9)),
-        true,
-    );
+    let rb = RigidBody::new(RigidBodyParams {
+        mass_kg: 3.0,
+        r_g_m: Vector3::zeros(),
+        inertia_cg_kg_m2: Matrix3::from_diagonal(&Vector3::new(0.2, 0.5, 0.9)),
+        coriolis: Coriolis::Included,
+    });
     let w = 3.0 * 9.81;
-    let restoring = Restoring::new(w, w, Vector3::zeros(), Vector3::zeros());
+    let restoring = Restoring::new(RestoringParams {
+        weight_n: w,
+        buoyancy_n: w,
+        r_g_m: Vector3::zeros(),
+        r_b_m: Vector3::zeros(),
+    });
     let hull =
         Hull::new(rb, AddedMass::zero(), Damping::zero(), restoring).expect("fixture M is SPD");
     Vehicle::new("torque-free body", Environment::default(), hull)
@@ -72,21 +85,26 @@ pub fn torque_free_body() -> Vehicle {
 /// A neutrally buoyant body (W = B at the same point) with linear surge damping only:
 /// `(m + X_u̇) u̇ = -X_u u`, so `u(t) = u₀ exp(-X_u t / (m + X_u̇))`.
 pub fn surge_decay_body(mass_kg: f64, x_udot_kg: f64, x_u_n_s_m: f64) -> Vehicle {
-    let rb = RigidBody::new(
+    let rb = RigidBody::new(RigidBodyParams {
         mass_kg,
-        Vector3::zeros(),
-        Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1.0)),
-        true,
-    );
+        r_g_m: Vector3::zeros(),
+        inertia_cg_kg_m2: Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1.0)),
+        coriolis: Coriolis::Included,
+    });
     let mut m_a = Matrix6::zeros();
     m_a[(0, 0)] = x_udot_kg;
     let mut l = Matrix6::zeros();
     l[(0, 0)] = x_u_n_s_m;
     let w = mass_kg * 9.81;
-    let restoring = Restoring::new(w, w, Vector3::zeros(), Vector3::zeros());
+    let restoring = Restoring::new(RestoringParams {
+        weight_n: w,
+        buoyancy_n: w,
+        r_g_m: Vector3::zeros(),
+        r_b_m: Vector3::zeros(),
+    });
     let hull = Hull::new(
         rb,
-        AddedMass::new(m_a, true),
+        AddedMass::new(m_a, Coriolis::Included),
         Damping::new(l, Matrix6::zeros()),
         restoring,
     )

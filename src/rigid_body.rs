@@ -17,25 +17,48 @@ pub struct RigidBody {
     inertia_cg_kg_m2: Matrix3<f64>,
     inertia_o_kg_m2: Matrix3<f64>,
     m_rb: Matrix6<f64>,
-    coriolis: bool,
+    coriolis: Coriolis,
     // The diagonal of the inertia about o_b when the CG is at o_b and the inertia is diagonal
     // there (the reference vehicle's case): `coriolis_wrench` then drops the terms that are
     // products with zeros.
     principal_at_origin: Option<Vector3<f64>>,
 }
 
+/// Whether a Coriolis-centripetal term (C_RB(ν)ν, C_A(ν)ν) enters the equations of motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coriolis {
+    /// The term is part of the model (Fossen 2021, eq. 3.57 and 6.43).
+    #[default]
+    Included,
+    /// The term is left out (the configuration the published Acutus model runs; see
+    /// `data/README.md`).
+    Omitted,
+}
+
+/// The mass properties a [`RigidBody`] is built from: mass, centre of gravity and inertia
+/// about it, and whether C_RB(ν)ν enters the equations of motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidBodyParams {
+    /// Mass m, kg (> 0).
+    pub mass_kg: f64,
+    /// Centre of gravity r_g in {b}, relative to o_b, m.
+    pub r_g_m: Vector3<f64>,
+    /// Inertia about the CG, kg·m² (symmetric positive definite).
+    pub inertia_cg_kg_m2: Matrix3<f64>,
+    /// Whether C_RB(ν)ν is part of the model.
+    pub coriolis: Coriolis,
+}
+
 impl RigidBody {
     /// Builds the rigid body from checked values. The caller guarantees `mass_kg > 0` and an
     /// inertia about the CG that is symmetric positive definite (the config layer checks both).
-    ///
-    /// `coriolis = false` omits C_RB(ν)ν from the equations of motion (the configuration the
-    /// published Acutus model runs; see `data/README.md`).
-    pub fn new(
-        mass_kg: f64,
-        r_g_m: Vector3<f64>,
-        inertia_cg_kg_m2: Matrix3<f64>,
-        coriolis: bool,
-    ) -> Self {
+    pub fn new(params: RigidBodyParams) -> Self {
+        let RigidBodyParams {
+            mass_kg,
+            r_g_m,
+            inertia_cg_kg_m2,
+            coriolis,
+        } = params;
         let s = r_g_m.cross_matrix();
         // Parallel-axis theorem: I_b = I_g - m S²(r_g)   (Fossen 2021, eq. 3.37)
         let inertia_o = inertia_cg_kg_m2 - mass_kg * s * s;
@@ -85,7 +108,7 @@ impl RigidBody {
     }
 
     /// Whether C_RB(ν)ν enters the equations of motion.
-    pub fn coriolis(&self) -> bool {
+    pub fn coriolis(&self) -> Coriolis {
         self.coriolis
     }
 
@@ -133,7 +156,7 @@ impl RigidBody {
     /// Units: N and N·m. Returns zero when the term is switched off.
     #[inline]
     pub fn coriolis_wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
-        if !self.coriolis {
+        if self.coriolis == Coriolis::Omitted {
             return Vector6::zeros();
         }
         let v = Vector3::new(nu[0], nu[1], nu[2]);
@@ -161,7 +184,12 @@ mod tests {
 
     fn body() -> RigidBody {
         let i = Matrix3::new(0.5, 0.01, -0.02, 0.01, 1.2, 0.03, -0.02, 0.03, 1.5);
-        RigidBody::new(12.0, Vector3::new(0.05, -0.01, 0.08), i, true)
+        RigidBody::new(RigidBodyParams {
+            mass_kg: 12.0,
+            r_g_m: Vector3::new(0.05, -0.01, 0.08),
+            inertia_cg_kg_m2: i,
+            coriolis: Coriolis::Included,
+        })
     }
 
     #[test]
@@ -174,7 +202,12 @@ mod tests {
     #[test]
     fn parallel_axis_adds_m_r_squared() {
         // A point offset 0.1 m along x: Iyy and Izz grow by m·0.01, Ixx does not.
-        let rb = RigidBody::new(2.0, Vector3::new(0.1, 0.0, 0.0), Matrix3::identity(), true);
+        let rb = RigidBody::new(RigidBodyParams {
+            mass_kg: 2.0,
+            r_g_m: Vector3::new(0.1, 0.0, 0.0),
+            inertia_cg_kg_m2: Matrix3::identity(),
+            coriolis: Coriolis::Included,
+        });
         let io = rb.inertia_o_kg_m2();
         assert_relative_eq!(io[(0, 0)], 1.0, epsilon = 1e-15);
         assert_relative_eq!(io[(1, 1)], 1.02, epsilon = 1e-15);
@@ -202,7 +235,7 @@ mod tests {
             // The shortened form for r_g = 0 and a diagonal inertia against the general one,
             // written out here: equal values (a zero's sign may differ).
             let i = Matrix3::from_diagonal(&Vector3::from(d));
-            let rb = RigidBody::new(m, Vector3::zeros(), i, true);
+            let rb = RigidBody::new(RigidBodyParams { mass_kg: m, r_g_m: Vector3::zeros(), inertia_cg_kg_m2: i, coriolis: Coriolis::Included });
             prop_assert!(rb.principal_at_origin.is_some());
             let (v, w) = (Vector3::new(nu[0], nu[1], nu[2]), Vector3::new(nu[3], nu[4], nu[5]));
             let r_g = Vector3::zeros();
@@ -218,11 +251,21 @@ mod tests {
     fn an_offset_cg_or_products_of_inertia_take_the_general_form() {
         let i = Matrix3::from_diagonal(&Vector3::new(0.5, 1.2, 1.5));
         assert!(
-            RigidBody::new(12.0, Vector3::zeros(), i, true)
-                .principal_at_origin
-                .is_some()
+            RigidBody::new(RigidBodyParams {
+                mass_kg: 12.0,
+                r_g_m: Vector3::zeros(),
+                inertia_cg_kg_m2: i,
+                coriolis: Coriolis::Included
+            })
+            .principal_at_origin
+            .is_some()
         );
-        let offset = RigidBody::new(12.0, Vector3::new(0.0, 0.0, 0.01), i, true);
+        let offset = RigidBody::new(RigidBodyParams {
+            mass_kg: 12.0,
+            r_g_m: Vector3::new(0.0, 0.0, 0.01),
+            inertia_cg_kg_m2: i,
+            coriolis: Coriolis::Included,
+        });
         assert!(offset.principal_at_origin.is_none());
         assert!(body().principal_at_origin.is_none());
     }

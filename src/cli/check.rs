@@ -2,6 +2,7 @@
 
 use super::CliError;
 use crate::config::{Overrides, Source, load_vehicle};
+use crate::rigid_body::Coriolis;
 use crate::scenario::Scenario;
 use crate::vehicle::Vehicle;
 use nalgebra::{Matrix6, SymmetricEigen, Vector3};
@@ -104,8 +105,8 @@ fn describe_vehicle(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
     writeln!(
         out,
         "  Coriolis-centripetal terms: C_RB {}, C_A {}",
-        on_off(rb.coriolis()),
-        on_off(hull.added_mass().coriolis())
+        on_off(rb.coriolis() == Coriolis::Included),
+        on_off(hull.added_mass().coriolis() == Coriolis::Included)
     )?;
     dissipation("damping", hull.damping(), 3.0, 3.0, out)?;
     for s in v.surfaces() {

@@ -6,8 +6,11 @@ use super::actuators::{
     build_thrusters,
 };
 use super::{ConfigError, Source, SquareMatrix};
+use crate::hydro::RestoringParams;
 use crate::hydro::{AddedMass, Damping, Restoring};
+use crate::rigid_body::Coriolis;
 use crate::rigid_body::RigidBody;
+use crate::rigid_body::RigidBodyParams;
 use crate::vehicle::{Environment, Hull, HullError, Vehicle};
 use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3};
 use serde::Deserialize;
@@ -337,7 +340,16 @@ impl VehicleConfig {
             ));
         }
         let r_g = Vector3::from(rb.cg_m);
-        let rigid_body = RigidBody::new(rb.mass_kg, r_g, inertia, rb.coriolis);
+        let rigid_body = RigidBody::new(RigidBodyParams {
+            mass_kg: rb.mass_kg,
+            r_g_m: r_g,
+            inertia_cg_kg_m2: inertia,
+            coriolis: if rb.coriolis {
+                Coriolis::Included
+            } else {
+                Coriolis::Omitted
+            },
+        });
 
         let rs = &self.restoring;
         let weight_n = match rs.weight_n {
@@ -367,7 +379,12 @@ impl VehicleConfig {
                 return Err(src.invalid("restoring", "given buoyancy_n or volume_m3", "neither"));
             }
         };
-        let restoring = Restoring::new(weight_n, buoyancy_n, r_g, Vector3::from(rs.cb_m));
+        let restoring = Restoring::new(RestoringParams {
+            weight_n,
+            buoyancy_n,
+            r_g_m: r_g,
+            r_b_m: Vector3::from(rs.cb_m),
+        });
 
         let m_a: Matrix6<f64> = self.added_mass.matrix_kg.0;
         if let Some((i, j)) = asymmetry(&m_a) {
@@ -386,7 +403,14 @@ impl VehicleConfig {
                 format!("smallest eigenvalue {lam:.6e}"),
             ));
         }
-        let added_mass = AddedMass::new(m_a, self.added_mass.coriolis);
+        let added_mass = AddedMass::new(
+            m_a,
+            if self.added_mass.coriolis {
+                Coriolis::Included
+            } else {
+                Coriolis::Omitted
+            },
+        );
 
         let d = &self.damping;
         let damping = match &d.cfd_table {
@@ -528,12 +552,26 @@ impl VehicleConfig {
                 return Err(src.invalid(&key, ">= 0 (drag removes energy)", v));
             }
         }
-        let rigid = RigidBody::new(mass, r_g, inertia, a.coriolis.unwrap_or(rb.coriolis));
+        let rigid = RigidBody::new(RigidBodyParams {
+            mass_kg: mass,
+            r_g_m: r_g,
+            inertia_cg_kg_m2: inertia,
+            coriolis: if a.coriolis.unwrap_or(rb.coriolis) {
+                Coriolis::Included
+            } else {
+                Coriolis::Omitted
+            },
+        });
         let drag = Damping::new(
             Matrix6::from_diagonal(&a.drag_linear_si.into()),
             Matrix6::from_diagonal(&a.drag_quadratic_si.into()),
         );
-        let restoring = Restoring::new(weight, 0.0, r_g, r_g);
+        let restoring = Restoring::new(RestoringParams {
+            weight_n: weight,
+            buoyancy_n: 0.0,
+            r_g_m: r_g,
+            r_b_m: r_g,
+        });
         // Positive definite in exact arithmetic, but with a CG far from o_b the parallel-axis
         // terms m S(r_g)² swamp I_g and the factorisation fails in floating point.
         let hull = Hull::new(rigid, AddedMass::zero(), drag, restoring).map_err(|e| match e {
@@ -554,12 +592,16 @@ impl VehicleConfig {
 
 fn rb_m(cfg: &VehicleConfig) -> Matrix6<f64> {
     let rb = &cfg.rigid_body;
-    *RigidBody::new(
-        rb.mass_kg,
-        Vector3::from(rb.cg_m),
-        rb.inertia_kg_m2.0,
-        rb.coriolis,
-    )
+    *RigidBody::new(RigidBodyParams {
+        mass_kg: rb.mass_kg,
+        r_g_m: Vector3::from(rb.cg_m),
+        inertia_cg_kg_m2: rb.inertia_kg_m2.0,
+        coriolis: if rb.coriolis {
+            Coriolis::Included
+        } else {
+            Coriolis::Omitted
+        },
+    })
     .m_rb()
 }
 

@@ -1,5 +1,6 @@
 //! Added mass M_A and the added-mass Coriolis-centripetal matrix C_A(ν).
 
+use crate::rigid_body::Coriolis;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// Hydrodynamic added mass: a symmetric positive-semidefinite 6×6 matrix in Fossen's sign
@@ -11,7 +12,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 #[derive(Debug, Clone, PartialEq)]
 pub struct AddedMass {
     m_a: Matrix6<f64>,
-    coriolis: bool,
+    coriolis: Coriolis,
     // The 3×3 blocks A₁₁, A₁₂, A₂₁, A₂₂ of M_A, copied out once for `coriolis_wrench`.
     blocks: [Matrix3<f64>; 4],
     // The diagonal of M_A when that is all there is (the shipped vehicles).
@@ -20,8 +21,8 @@ pub struct AddedMass {
 
 impl AddedMass {
     /// Wraps a checked M_A (symmetric positive semidefinite; the config layer checks it).
-    /// `coriolis = false` omits C_A(ν)ν from the equations of motion.
-    pub fn new(m_a: Matrix6<f64>, coriolis: bool) -> Self {
+    /// `coriolis` says whether C_A(ν)ν enters the equations of motion.
+    pub fn new(m_a: Matrix6<f64>, coriolis: Coriolis) -> Self {
         let block = |r, c| m_a.fixed_view::<3, 3>(r, c).into_owned();
         let d = m_a.diagonal();
         Self {
@@ -34,7 +35,7 @@ impl AddedMass {
 
     /// No added mass (a body in air).
     pub fn zero() -> Self {
-        Self::new(Matrix6::zeros(), false)
+        Self::new(Matrix6::zeros(), Coriolis::Omitted)
     }
 
     /// The matrix M_A.
@@ -48,7 +49,7 @@ impl AddedMass {
     }
 
     /// Whether C_A(ν)ν enters the equations of motion.
-    pub fn coriolis(&self) -> bool {
+    pub fn coriolis(&self) -> Coriolis {
         self.coriolis
     }
 
@@ -95,7 +96,7 @@ impl AddedMass {
     /// body (destabilising in yaw and pitch) comes from the -a×v part.
     #[inline]
     pub fn coriolis_wrench(&self, nu: &Vector6<f64>) -> Vector6<f64> {
-        if !self.coriolis {
+        if self.coriolis == Coriolis::Omitted {
             return Vector6::zeros();
         }
         let (a, b) = self.blocks(nu);
@@ -129,7 +130,7 @@ mod tests {
         ) {
             // The diagonal shortcut against eq. (6.43) written with the full 6×6 product.
             let m_a = Matrix6::from_diagonal(&Vector6::from(d));
-            let am = AddedMass::new(m_a, true);
+            let am = AddedMass::new(m_a, Coriolis::Included);
             prop_assert!(am.diagonal.is_some());
             let nu = Vector6::from(nu);
             let p = m_a * nu;
@@ -139,13 +140,13 @@ mod tests {
             let t = -a.cross(&v) - b.cross(&w);
             let expected = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
             prop_assert_eq!(am.coriolis_wrench(&nu), expected);
-            prop_assert!(AddedMass::new(full_m_a(), true).diagonal.is_none());
+            prop_assert!(AddedMass::new(full_m_a(), Coriolis::Included).diagonal.is_none());
         }
 
         #[test]
         fn c_a_is_skew_symmetric_and_does_no_work(nu in prop::array::uniform6(-3.0f64..3.0)) {
             let nu = Vector6::from(nu);
-            let am = AddedMass::new(full_m_a(), true);
+            let am = AddedMass::new(full_m_a(), Coriolis::Included);
             let c = am.c_a(&nu);
             assert_relative_eq!(c, -c.transpose(), epsilon = 1e-12);
             prop_assert!(nu.dot(&(c * nu)).abs() < 1e-10);
@@ -159,7 +160,7 @@ mod tests {
         // starboard, C_A gives the Munk yaw moment N = -(m22 - m11) u v (Fossen 2021, §6.3):
         // negative, nose further to port, away from the velocity: the body turns broadside.
         let m_a = Matrix6::from_diagonal(&Vector6::new(0.5, 8.0, 8.0, 0.0, 0.25, 0.25));
-        let am = AddedMass::new(m_a, true);
+        let am = AddedMass::new(m_a, Coriolis::Included);
         let (u, v) = (2.0, 0.1);
         let cnu = am.coriolis_wrench(&Vector6::new(u, v, 0.0, 0.0, 0.0, 0.0));
         // C_A ν enters with a minus sign: the applied moment is -cnu[5].

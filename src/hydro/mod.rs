@@ -10,4 +10,4 @@ mod restoring;
 pub use added_mass::AddedMass;
 pub use damping::{Damping, worst_dissipation};
 pub use immersion::{Immersion, SLICES, Wetted};
-pub use restoring::Restoring;
+pub use restoring::{Restoring, RestoringParams};

@@ -23,9 +23,28 @@ pub struct Restoring {
     arm_n_m: Vector3<f64>,
 }
 
+/// What a [`Restoring`] term is built from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RestoringParams {
+    /// Weight W, N.
+    pub weight_n: f64,
+    /// Buoyancy B, N.
+    pub buoyancy_n: f64,
+    /// Centre of gravity r_g in {b}, relative to o_b, m.
+    pub r_g_m: Vector3<f64>,
+    /// Centre of buoyancy r_b in {b}, relative to o_b, m.
+    pub r_b_m: Vector3<f64>,
+}
+
 impl Restoring {
     /// Builds the term from W (N), B (N), r_g and r_b (m, {b}).
-    pub fn new(weight_n: f64, buoyancy_n: f64, r_g_m: Vector3<f64>, r_b_m: Vector3<f64>) -> Self {
+    pub fn new(params: RestoringParams) -> Self {
+        let RestoringParams {
+            weight_n,
+            buoyancy_n,
+            r_g_m,
+            r_b_m,
+        } = params;
         Self {
             weight_n,
             buoyancy_n,
@@ -33,6 +52,16 @@ impl Restoring {
             r_b_m,
             neg_net_n: -(weight_n - buoyancy_n),
             arm_n_m: weight_n * r_g_m - buoyancy_n * r_b_m,
+        }
+    }
+
+    /// The values it was built from.
+    pub fn params(&self) -> RestoringParams {
+        RestoringParams {
+            weight_n: self.weight_n,
+            buoyancy_n: self.buoyancy_n,
+            r_g_m: self.r_g_m,
+            r_b_m: self.r_b_m,
         }
     }
 
@@ -58,7 +87,10 @@ impl Restoring {
 
     /// The same term with buoyancy removed (a body in air).
     pub fn without_buoyancy(&self) -> Self {
-        Self::new(self.weight_n, 0.0, self.r_g_m, self.r_b_m)
+        Self::new(RestoringParams {
+            buoyancy_n: 0.0,
+            ..self.params()
+        })
     }
 
     /// g(η) from the rotation matrix R_nb.
@@ -97,7 +129,12 @@ mod tests {
 
     #[test]
     fn level_body_feels_net_weight_only() {
-        let r = Restoring::new(77.0, 78.0, Vector3::zeros(), Vector3::new(0.0, 0.0, -0.02));
+        let r = Restoring::new(RestoringParams {
+            weight_n: 77.0,
+            buoyancy_n: 78.0,
+            r_g_m: Vector3::zeros(),
+            r_b_m: Vector3::new(0.0, 0.0, -0.02),
+        });
         let g = r.g(&Matrix3::identity());
         // g is on the left of M ν̇ + … + g = τ: g_z = -(W - B) = +1 N, so the applied net force
         // -g_z = -1 N points up (z is down).
@@ -113,7 +150,12 @@ mod tests {
         // CB above CG (bottom-heavy). Rolled to starboard by φ > 0, the righting moment on the
         // body is negative about x, so g_K = -τ_K is positive: g_K = B·BG·sin φ (Fossen eq. 4.15).
         let (w, b, bg) = (100.0, 100.0, 0.02);
-        let r = Restoring::new(w, b, Vector3::zeros(), Vector3::new(0.0, 0.0, -bg));
+        let r = Restoring::new(RestoringParams {
+            weight_n: w,
+            buoyancy_n: b,
+            r_g_m: Vector3::zeros(),
+            r_b_m: Vector3::new(0.0, 0.0, -bg),
+        });
         let phi: f64 = 0.2;
         let att = Attitude::from_euler_zyx(EulerZyx {
             roll: phi,
@@ -127,7 +169,12 @@ mod tests {
     #[test]
     fn static_trim_of_offset_buoyancy() {
         // CB 0.02 m ahead of and 0.03 m above the CG, W ≈ B: the nose floats up.
-        let r = Restoring::new(1.0, 1.0, Vector3::zeros(), Vector3::new(0.02, 0.0, -0.03));
+        let r = Restoring::new(RestoringParams {
+            weight_n: 1.0,
+            buoyancy_n: 1.0,
+            r_g_m: Vector3::zeros(),
+            r_b_m: Vector3::new(0.02, 0.0, -0.03),
+        });
         let (roll, pitch) = r.static_trim().unwrap();
         assert_relative_eq!(roll, 0.0, epsilon = 1e-15);
         assert_relative_eq!(pitch, (0.02f64).atan2(0.03), epsilon = 1e-12);

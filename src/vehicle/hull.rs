@@ -6,7 +6,7 @@
 use super::loads::split;
 use crate::actuators::{MAX_ROTORS, Rotor};
 use crate::hydro::{AddedMass, Damping, Restoring};
-use crate::rigid_body::RigidBody;
+use crate::rigid_body::{Coriolis, RigidBody};
 use nalgebra::{Cholesky, Matrix3, Matrix6, Vector3, Vector6};
 
 /// The hull: rigid body, added mass, damping and restoring terms, and the total mass matrix
@@ -63,7 +63,10 @@ impl Hull {
         let m_inv = chol.inverse();
         let diagonal = m_inv.diagonal();
         let coriolis_diagonal = match (rigid_body.principal_inertia(), added_mass.diagonal()) {
-            (Some(i), Some(a)) if rigid_body.coriolis() && added_mass.coriolis() => {
+            (Some(i), Some(a))
+                if rigid_body.coriolis() == Coriolis::Included
+                    && added_mass.coriolis() == Coriolis::Included =>
+            {
                 let m_kg = rigid_body.mass_kg();
                 Some(DiagonalCoriolis {
                     m_v: Vector3::new(m_kg + a[0], m_kg + a[1], m_kg + a[2]),
@@ -204,7 +207,9 @@ impl Aerial {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::hydro::RestoringParams;
     use crate::math::rotation_from_wxyz;
+    use crate::rigid_body::{Coriolis, RigidBodyParams};
     use proptest::prelude::*;
 
     fn acutus() -> super::super::Vehicle {
@@ -218,20 +223,20 @@ mod tests {
         // The shipped vehicle (diagonal M in water and in air) and a hull with the CG off the
         // origin (coupled M): the same accelerations as M⁻¹ times the total wrench, to the bit.
         let offset = Hull::new(
-            RigidBody::new(
-                5.0,
-                Vector3::new(0.02, -0.01, 0.05),
-                Matrix3::from_diagonal(&Vector3::new(0.1, 0.3, 0.3)),
-                true,
-            ),
+            RigidBody::new(RigidBodyParams {
+                mass_kg: 5.0,
+                r_g_m: Vector3::new(0.02, -0.01, 0.05),
+                inertia_cg_kg_m2: Matrix3::from_diagonal(&Vector3::new(0.1, 0.3, 0.3)),
+                coriolis: Coriolis::Included,
+            }),
             AddedMass::zero(),
             Damping::zero(),
-            Restoring::new(
-                49.0,
-                50.0,
-                Vector3::new(0.02, -0.01, 0.05),
-                Vector3::zeros(),
-            ),
+            Restoring::new(RestoringParams {
+                weight_n: 49.0,
+                buoyancy_n: 50.0,
+                r_g_m: Vector3::new(0.02, -0.01, 0.05),
+                r_b_m: Vector3::zeros(),
+            }),
         )
         .unwrap();
         let v = acutus();
@@ -256,9 +261,9 @@ mod tests {
         ) {
             // The fused form against C_RB ν + C_A ν term by term (Fossen 2021, eq. 6.43), and
             // the power it does, νᵀ C(ν) ν, which is zero for any skew-symmetric C.
-            let rb = RigidBody::new(m_kg, Vector3::zeros(), Matrix3::from_diagonal(&Vector3::from(inertia)), true);
-            let am = AddedMass::new(Matrix6::from_diagonal(&Vector6::from(added)), true);
-            let hull = Hull::new(rb.clone(), am.clone(), Damping::zero(), Restoring::new(1.0, 1.0, Vector3::zeros(), Vector3::zeros())).unwrap();
+            let rb = RigidBody::new(RigidBodyParams { mass_kg: m_kg, r_g_m: Vector3::zeros(), inertia_cg_kg_m2: Matrix3::from_diagonal(&Vector3::from(inertia)), coriolis: Coriolis::Included });
+            let am = AddedMass::new(Matrix6::from_diagonal(&Vector6::from(added)), Coriolis::Included);
+            let hull = Hull::new(rb.clone(), am.clone(), Damping::zero(), Restoring::new(RestoringParams { weight_n: 1.0, buoyancy_n: 1.0, r_g_m: Vector3::zeros(), r_b_m: Vector3::zeros() })).unwrap();
             prop_assert!(hull.coriolis_diagonal.is_some());
             let nu = Vector6::from(nu);
             let fused = hull.coriolis_wrench(&nu);
@@ -267,8 +272,8 @@ mod tests {
             prop_assert!((fused - terms).norm() <= 1e-13 * scale, "{fused} against {terms}");
             prop_assert!(nu.dot(&fused).abs() <= 1e-12 * scale * nu.norm());
             // With either term off, the other alone.
-            let off = RigidBody::new(m_kg, Vector3::zeros(), Matrix3::from_diagonal(&Vector3::from(inertia)), false);
-            let hull = Hull::new(off, am.clone(), Damping::zero(), Restoring::new(1.0, 1.0, Vector3::zeros(), Vector3::zeros())).unwrap();
+            let off = RigidBody::new(RigidBodyParams { mass_kg: m_kg, r_g_m: Vector3::zeros(), inertia_cg_kg_m2: Matrix3::from_diagonal(&Vector3::from(inertia)), coriolis: Coriolis::Omitted });
+            let hull = Hull::new(off, am.clone(), Damping::zero(), Restoring::new(RestoringParams { weight_n: 1.0, buoyancy_n: 1.0, r_g_m: Vector3::zeros(), r_b_m: Vector3::zeros() })).unwrap();
             prop_assert!(hull.coriolis_diagonal.is_none());
             prop_assert_eq!(hull.coriolis_wrench(&nu), am.coriolis_wrench(&nu));
         }

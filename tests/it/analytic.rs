@@ -5,9 +5,12 @@
 use acutus::config::{InputTiming, WrenchFrame, load_vehicle};
 use acutus::fixtures;
 use acutus::hydro::Restoring;
+use acutus::hydro::RestoringParams;
 use acutus::integrator::Method;
 use acutus::output::OutputError;
+use acutus::rigid_body::Coriolis;
 use acutus::rigid_body::RigidBody;
+use acutus::rigid_body::RigidBodyParams;
 use acutus::scenario::{
     Observer, PiecewiseLinear, RunSettings, Sample, Schedule, StopReason, simulate,
 };
@@ -192,10 +195,20 @@ fn neutrally_buoyant_body_at_rest_stays_at_rest() {
     let rb = hull.rigid_body();
     let w = rb.mass_kg() * 9.81;
     let hull = Hull::new(
-        RigidBody::new(rb.mass_kg(), r, rb.inertia_cg_kg_m2(), true),
+        RigidBody::new(RigidBodyParams {
+            mass_kg: rb.mass_kg(),
+            r_g_m: r,
+            inertia_cg_kg_m2: rb.inertia_cg_kg_m2(),
+            coriolis: Coriolis::Included,
+        }),
         hull.added_mass().clone(),
         hull.damping().clone(),
-        Restoring::new(w, w, r, r),
+        Restoring::new(RestoringParams {
+            weight_n: w,
+            buoyancy_n: w,
+            r_g_m: r,
+            r_b_m: r,
+        }),
     )
     .unwrap();
     let vehicle = Vehicle::new("neutral", *cyl.environment(), hull);
@@ -224,8 +237,17 @@ fn cylinder_with_coriolis(c_rb: bool) -> Vehicle {
     let hull = cyl.hull();
     let rb = hull.rigid_body();
     let hull = Hull::new(
-        RigidBody::new(rb.mass_kg(), rb.r_g_m(), rb.inertia_cg_kg_m2(), c_rb),
-        acutus::hydro::AddedMass::new(*hull.added_mass().m_a(), false),
+        RigidBody::new(RigidBodyParams {
+            mass_kg: rb.mass_kg(),
+            r_g_m: rb.r_g_m(),
+            inertia_cg_kg_m2: rb.inertia_cg_kg_m2(),
+            coriolis: if c_rb {
+                Coriolis::Included
+            } else {
+                Coriolis::Omitted
+            },
+        }),
+        acutus::hydro::AddedMass::new(*hull.added_mass().m_a(), Coriolis::Omitted),
         hull.damping().clone(),
         hull.restoring().clone(),
     )

@@ -3,10 +3,12 @@
 //! symmetric positive definite, and integration keeps the attitude a rotation.
 
 use acutus::fixtures;
+use acutus::hydro::RestoringParams;
 use acutus::hydro::{AddedMass, Damping, Restoring};
 use acutus::integrator::Method;
 use acutus::math::{Attitude, EulerZyx};
 use acutus::rigid_body::RigidBody;
+use acutus::rigid_body::{Coriolis, RigidBodyParams};
 use acutus::stepping::Stepper;
 use acutus::vehicle::{Hull, IDX_QUAT, Inputs, State};
 use approx::assert_relative_eq;
@@ -38,7 +40,14 @@ fn added_mass() -> impl Strategy<Value = Matrix6<f64>> {
 }
 
 fn rigid_body() -> impl Strategy<Value = RigidBody> {
-    (0.1f64..100.0, vec3(0.5), inertia()).prop_map(|(m, r_g, i)| RigidBody::new(m, r_g, i, true))
+    (0.1f64..100.0, vec3(0.5), inertia()).prop_map(|(m, r_g, i)| {
+        RigidBody::new(RigidBodyParams {
+            mass_kg: m,
+            r_g_m: r_g,
+            inertia_cg_kg_m2: i,
+            coriolis: Coriolis::Included,
+        })
+    })
 }
 
 fn diagonal(range: f64) -> impl Strategy<Value = Matrix6<f64>> {
@@ -70,7 +79,7 @@ proptest! {
 
     #[test]
     fn c_a_does_no_work(m_a in added_mass(), nu in vec6(3.0)) {
-        let am = AddedMass::new(m_a, true);
+        let am = AddedMass::new(m_a, Coriolis::Included);
         let c = am.c_a(&nu);
         let scale = work_scale(&nu, &c).max(f64::MIN_POSITIVE);
         prop_assert!(nu.dot(&(c * nu)).abs() <= 1e-12 * scale); // as for C_RB
@@ -114,9 +123,9 @@ proptest! {
         let rb_copy = rb.clone();
         let hull = Hull::new(
             rb,
-            AddedMass::new(m_a, true),
+            AddedMass::new(m_a, Coriolis::Included),
             Damping::zero(),
-            Restoring::new(1.0, 1.0, Vector3::zeros(), Vector3::zeros()),
+            Restoring::new(RestoringParams { weight_n: 1.0, buoyancy_n: 1.0, r_g_m: Vector3::zeros(), r_b_m: Vector3::zeros() }),
         );
         let hull = hull.expect("M_RB SPD plus M_A PSD is SPD");
         prop_assert_eq!(*hull.mass_matrix(), hull.mass_matrix().transpose());
