@@ -5,7 +5,8 @@
 
 #![no_main]
 
-use acutus::math::{Extrapolation, Table, XColumn};
+use acutus::config::{XColumn, read_table};
+use acutus::math::{Extrapolation, Table};
 use libfuzzer_sys::fuzz_target;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -68,7 +69,7 @@ fuzz_target!(|data: &[u8]| {
         Extrapolation::Linear
     };
     for (x, y) in layouts {
-        if let Ok(table) = Table::from_csv_reader(Path::new("fuzz.csv"), data, x, y, policy) {
+        if let Ok(table) = read_table(Path::new("fuzz.csv"), data, x, y, policy) {
             evaluate(&table);
         }
     }

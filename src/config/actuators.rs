@@ -1,11 +1,11 @@
 //! `[[control_surface]]` and `[[thruster]]` sections of a vehicle file.
 
-use super::{ConfigError, Source, positive};
+use super::{ConfigError, Source, XColumn, load_table, positive};
 use crate::actuators::{
     ControlSurface, CpArm, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, RotorCurve, SurfaceKind,
     Thruster,
 };
-use crate::math::{Extrapolation, Table, XColumn};
+use crate::math::Extrapolation;
 use nalgebra::{Unit, Vector3};
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -167,7 +167,7 @@ pub(super) fn build_surfaces(
                 format!("[{lo}, {hi}]"),
             ));
         }
-        let table = Table::from_csv(
+        let table = load_table(
             &table_path(src, &key("coefficients"), &c.coefficients)?,
             &[
                 XColumn {
@@ -243,7 +243,7 @@ pub(super) fn build_thrusters(
         if c.time_constant_s < 0.0 {
             return Err(src.invalid(&key("time_constant_s"), ">= 0", c.time_constant_s));
         }
-        let table = Table::from_csv(
+        let table = load_table(
             &table_path(src, &key("table"), &c.table)?,
             &[XColumn {
                 name: "voltage_v",
@@ -360,13 +360,13 @@ pub(super) fn build_rotors(src: &Source, cfgs: &[RotorConfig]) -> Result<Vec<Rot
                 RotorCurve::Quadratic { k_t: kt, k_q: kq }
             }
             (None, None, Some(t), Some(q)) => RotorCurve::Tables {
-                thrust: Box::new(Table::from_csv(
+                thrust: Box::new(load_table(
                     &table_path(src, &key("thrust_table"), t)?,
                     &speed,
                     &["thrust_n"],
                     c.extrapolation,
                 )?),
-                torque: Box::new(Table::from_csv(
+                torque: Box::new(load_table(
                     &table_path(src, &key("torque_table"), q)?,
                     &speed,
                     &["torque_n_m"],

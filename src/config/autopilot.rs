@@ -1,8 +1,8 @@
 //! `[aerial.autopilot]` and `[aerial.mixer]`: the flight controller of a vehicle file.
 
-use super::{ConfigError, Source};
+use super::{ConfigError, Source, XColumn, load_table};
 use crate::control::{PidGains, PidTiming};
-use crate::math::{Extrapolation, Table, XColumn};
+use crate::math::{Extrapolation, Table};
 use serde::Deserialize;
 
 /// One PID loop: `u = Kp e + I + u_D`, `İ = Ki e`, `u_D = N (Kd e - x_f)`, `ẋ_f = u_D`.
@@ -152,7 +152,7 @@ impl CascadeConfig {
 
 impl DirectConfig {
     pub(crate) fn throttle_table(&self, src: &Source) -> Result<Table, ConfigError> {
-        Table::from_csv(
+        load_table(
             &super::actuators::table_path(
                 src,
                 "aerial.autopilot.throttle_curve",

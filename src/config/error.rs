@@ -1,5 +1,8 @@
-//! Errors for input files, with the file, key path, line, constraint and value.
+//! Errors for input files, with the file, key path, line, constraint and value. Wraps the
+//! errors of the layers the config layer calls while loading: a table's values
+//! ([`TableError`], math).
 
+use crate::math::TableError;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -50,6 +53,10 @@ pub enum ConfigError {
         /// What is wrong, naming the column where relevant.
         message: String,
     },
+    /// A table's values break a constraint of [`Table`](crate::math::Table); the error names
+    /// the table's file.
+    #[error(transparent)]
+    TableValues(#[from] TableError),
 }
 
 struct Line(Option<usize>);
@@ -71,6 +78,7 @@ impl ConfigError {
             | ConfigError::Parse { path, .. }
             | ConfigError::Invalid { path, .. }
             | ConfigError::Table { path, .. } => path,
+            ConfigError::TableValues(e) => &e.table,
         }
     }
 }

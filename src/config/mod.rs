@@ -7,6 +7,7 @@ mod error;
 mod matrix;
 mod scenario;
 mod source;
+mod table_file;
 mod vehicle;
 
 pub use actuators::{ControlSurfaceConfig, RotorConfig, ThrusterConfig};
@@ -20,6 +21,7 @@ pub use scenario::{
     ZigzagConfig,
 };
 pub use source::Source;
+pub use table_file::{XColumn, load_table, read_table};
 pub(crate) use vehicle::positive;
 pub use vehicle::{
     AddedMassConfig, AerialConfig, DampingConfig, EnvironmentConfig, MediumRule, RestoringConfig,

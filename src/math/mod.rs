@@ -1,6 +1,7 @@
 //! Kinematics and lookup tables: the skew-symmetric matrix S(a), unit-quaternion attitude and its ZYX Euler
-//! angles, the rotation matrix R_nb, the kinematic Jacobian J(η) the smallest signed angle, and the 1-D [`Table`]s that hold
-//! coefficient, thrust and torque curves.
+//! angles, the rotation matrix R_nb, the kinematic Jacobian J(η), the smallest signed angle, and the 1-D [`Table`]s that hold
+//! coefficient, thrust and torque curves. The bottom layer: it uses nothing else of the crate
+//! (reading tables from files is the config layer's).
 //!
 //! Conventions (Fossen 2021, ch. 2): the world frame {n} is NED, the body frame {b} is FRD, and
 //! `R_nb` maps body coordinates to NED, `v_n = R_nb v_b`. Euler angles are the ZYX (yaw-pitch-roll)
@@ -15,7 +16,10 @@ pub(crate) use angle::atan2_first_quadrant_pair;
 
 pub use rotation::{Attitude, EulerZyx, j_euler, j_quaternion, quaternion_rate, ssa, t_euler};
 pub(crate) use rotation::{down_in_body, quaternion_derivative, rotation_from_wxyz};
-pub use table::{ColumnPair, Cursor, Extrapolation, Table, XColumn};
+pub(crate) use table::Number;
+pub use table::{
+    ColumnPair, Cursor, Extrapolation, NeighbourFault, Table, TableError, TableProblem,
+};
 
 use nalgebra::{Matrix3, Vector3};
 

@@ -1,10 +1,12 @@
 //! Parsing and validation from text in memory (`Scenario::from_source`, `Source::from_text`
-//! with `VehicleConfig`, `Table::from_csv_reader`) give exactly what the file-based loaders
+//! with `VehicleConfig`, `config::read_table`) give exactly what the file-based loaders
 //! give: the same scenario, or the same message naming the same file and line. The fuzz targets
 //! in `fuzz/` drive these entry points.
 
-use acutus::config::{ConfigError, Overrides, Source, VehicleConfig, load_vehicle};
-use acutus::math::{Extrapolation, Table, XColumn};
+use acutus::config::{
+    ConfigError, Overrides, Source, VehicleConfig, XColumn, load_table, load_vehicle, read_table,
+};
+use acutus::math::Extrapolation;
 use acutus::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -137,8 +139,8 @@ fn tables_from_a_reader_match_tables_from_files() {
                 continue;
             };
             let bytes = std::fs::read(&path).unwrap();
-            let a = Table::from_csv(&path, x, y, Extrapolation::Clamp);
-            let b = Table::from_csv_reader(&path, bytes.as_slice(), x, y, Extrapolation::Clamp);
+            let a = load_table(&path, x, y, Extrapolation::Clamp);
+            let b = read_table(&path, bytes.as_slice(), x, y, Extrapolation::Clamp);
             match (a, b) {
                 (Ok(a), Ok(b)) => assert_eq!(a, b, "{name}"),
                 (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{name}"),
