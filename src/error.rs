@@ -1,6 +1,7 @@
 //! The crate's error type, joining one enum per concern.
 
 use crate::config::ConfigError;
+use crate::estimate::EstimateError;
 use crate::output::OutputError;
 use crate::scenario::SimError;
 
@@ -11,6 +12,9 @@ pub enum Error {
     /// A vehicle, scenario or table file is unreadable or invalid.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A CFD table cannot be read or fitted (`acutus estimate`).
+    #[error(transparent)]
+    Estimate(#[from] EstimateError),
     /// The simulation could not complete (for example the state went non-finite).
     #[error(transparent)]
     Sim(#[from] SimError),
@@ -24,7 +28,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Sim(_) => 1,
-            Error::Config(_) | Error::Output(_) => 2,
+            Error::Config(_) | Error::Estimate(_) | Error::Output(_) => 2,
         }
     }
 }

@@ -67,7 +67,7 @@ fn damping(a: EstimateDampingArgs, out: &mut dyn Write) -> Result<(), CliError> 
         model,
         diagonal: a.diagonal,
     };
-    let fit = fit_file(&a.table, &options)?;
+    let fit = fit_file(&a.table, &options).map_err(crate::Error::from)?;
     let toml = fit.to_toml();
     // Write the file before printing, so a closed stdout cannot lose it.
     if let Some(path) = &a.output {

@@ -1,7 +1,8 @@
 //! Errors for input files, with the file, key path, line, constraint and value. Wraps the
 //! errors of the layers the config layer calls while loading: a table's values
-//! ([`TableError`], math).
+//! ([`TableError`], math) and a CFD table's fit ([`EstimateError`], estimate).
 
+use crate::estimate::EstimateError;
 use crate::math::TableError;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -57,6 +58,10 @@ pub enum ConfigError {
     /// the table's file.
     #[error(transparent)]
     TableValues(#[from] TableError),
+    /// A CFD table named by a vehicle file (`damping.cfd_table`) cannot be read or fitted; the
+    /// error names the table's file and, where known, its line.
+    #[error(transparent)]
+    Estimate(#[from] EstimateError),
 }
 
 struct Line(Option<usize>);
@@ -79,6 +84,7 @@ impl ConfigError {
             | ConfigError::Invalid { path, .. }
             | ConfigError::Table { path, .. } => path,
             ConfigError::TableValues(e) => &e.table,
+            ConfigError::Estimate(e) => e.path(),
         }
     }
 }

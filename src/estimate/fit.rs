@@ -1,8 +1,8 @@
 //! Least-squares fit of linear and quadratic damping coefficients, per force component, motion
 //! axis and sign of the motion, with goodness-of-fit statistics.
 
+use super::error::{EstimateError, FitProblem};
 use super::table::{Axis, CfdRow, CfdTable, FORCE_LETTERS};
-use crate::config::ConfigError;
 use crate::hydro::Damping;
 use nalgebra::{DMatrix, Matrix6, SVD};
 use std::fmt::{self, Write as _};
@@ -37,7 +37,7 @@ impl FitModel {
         }
     }
 
-    fn unknowns(self) -> &'static str {
+    pub(super) fn unknowns(self) -> &'static str {
         match self {
             FitModel::LinearAndQuadratic => "L and Q",
             FitModel::LinearOnly => "L",
@@ -84,14 +84,14 @@ impl Sign {
         }
     }
 
-    fn relation(self) -> &'static str {
+    pub(super) fn relation(self) -> &'static str {
         match self {
             Sign::Positive => ">",
             Sign::Negative => "<",
         }
     }
 
-    fn word(self) -> &'static str {
+    pub(super) fn word(self) -> &'static str {
         match self {
             Sign::Positive => "positive",
             Sign::Negative => "negative",
@@ -202,11 +202,11 @@ fn sign_index(sign: Sign) -> usize {
 }
 
 impl DampingFit {
-    /// Fits the table. Errors ([`ConfigError::Table`], naming the table) when an axis that has
+    /// Fits the table. Errors ([`EstimateError::Fit`], naming the table) when an axis that has
     /// rows has fewer than 2 rows with nonzero velocity of some sign, when L and Q are not
     /// separable for an axis and sign (every run at the same |ν_j|), or when the numbers are too
     /// large to square in double precision.
-    pub fn fit(table: &CfdTable, options: &FitOptions) -> Result<Self, ConfigError> {
+    pub fn fit(table: &CfdTable, options: &FitOptions) -> Result<Self, EstimateError> {
         let path = table.path();
         let mut linear = [Matrix6::zeros(); 2];
         let mut quadratic = [Matrix6::zeros(); 2];
@@ -454,46 +454,29 @@ fn fit_axis_sign(
     sign: Sign,
     set: &[&CfdRow],
     options: &FitOptions,
-) -> Result<Vec<TermFit>, ConfigError> {
-    let err = |message: String| ConfigError::Table {
+) -> Result<Vec<TermFit>, EstimateError> {
+    let err = |problem: FitProblem| EstimateError::Fit {
         path: path.to_path_buf(),
-        line: None,
-        message,
+        axis,
+        sign,
+        problem,
     };
     let model = options.model;
-    let what = format!(
-        "axis {axis}, sign {} ({axis} {} 0)",
-        sign.symbol(),
-        sign.relation()
-    );
     let moving: Vec<f64> = set
         .iter()
         .map(|r| r.velocity)
         .filter(|&v| v != 0.0)
         .collect();
     if moving.len() < 2 {
-        return Err(err(format!(
-            "{what}: {} row(s) with nonzero velocity, at least 2 are needed to fit {} for this sign \
-             (add CFD runs at {} {axis})",
-            moving.len(),
-            model.unknowns(),
-            sign.word()
-        )));
+        return Err(err(FitProblem::TooFewRows {
+            moving: moving.len(),
+            model,
+        }));
     }
-    let not_separable = |detail: String| {
-        err(format!(
-            "{what}: {detail}, so the regressors {axis} and {axis}|{axis}| are proportional and L \
-             and Q cannot be separated; add runs at other speeds, or fit one coefficient with \
-             --linear-only or --quadratic-only"
-        ))
-    };
     if model == FitModel::LinearAndQuadratic {
         let first = moving[0].abs();
         if moving.iter().all(|v| v.abs() == first) {
-            return Err(not_separable(format!(
-                "every run has |{axis}| = {first} {}",
-                axis.unit()
-            )));
+            return Err(err(FitProblem::EqualSpeeds { speed: first }));
         }
     }
 
@@ -507,12 +490,7 @@ fn fit_axis_sign(
     let n = set.len();
     let k = regressors.len();
     let mut x = DMatrix::<f64>::from_fn(n, k, |r, c| regressors[c](set[r].velocity));
-    let too_large = || {
-        err(format!(
-            "{what}: the velocities or forces are too large or too small to fit in double \
-             precision (their squares overflow or underflow); rescale the data"
-        ))
-    };
+    let too_large = || err(FitProblem::OutOfRange);
     let mut scale = Vec::with_capacity(k);
     for c in 0..k {
         let norm = x.column(c).norm();
@@ -527,10 +505,9 @@ fn fit_axis_sign(
     let svd = SVD::try_new(x.clone(), true, true, f64::EPSILON, 10_000).ok_or_else(too_large)?;
     let sv = &svd.singular_values;
     if sv.min() <= MIN_SINGULAR_RATIO * sv.max() {
-        return Err(not_separable(format!(
-            "the run speeds |{axis}| are nearly equal (singular value ratio {:.1e})",
-            sv.min() / sv.max()
-        )));
+        return Err(err(FitProblem::NearlyEqualSpeeds {
+            ratio: sv.min() / sv.max(),
+        }));
     }
 
     let forces: Vec<usize> = if options.diagonal {
@@ -540,7 +517,10 @@ fn fit_axis_sign(
     };
     // Right-hand side −F_i: the model is −F = D(ν)ν.
     let y = DMatrix::<f64>::from_fn(n, forces.len(), |r, c| -set[r].wrench[forces[c]]);
-    let solve = |rhs: &DMatrix<f64>| svd.solve(rhs, 0.0).map_err(|e| err(format!("{what}: {e}")));
+    let solve = |rhs: &DMatrix<f64>| {
+        svd.solve(rhs, 0.0)
+            .map_err(|e| err(FitProblem::Solve(e.to_string())))
+    };
     let mut beta = solve(&y)?;
     // One step of iterative refinement removes most of the SVD's rounding, so exact data give
     // coefficients within an ulp or two of the source values.

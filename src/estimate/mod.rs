@@ -46,11 +46,14 @@
 //! negative), the RMS residual (N or N·m) and the number of rows. A force that is zero in
 //! every row gives L = Q = 0 and "exact (zero force)".
 //!
-//! Errors (all [`ConfigError::Table`]): an axis that has rows but fewer than 2 with nonzero
-//! velocity of one sign; all runs of an axis and sign at the same |ν_j| (then ν_j and
-//! ν_j|ν_j| are proportional and L, Q cannot be separated; fit one of them with
+//! Errors ([`EstimateError::Fit`], with a [`FitProblem`]): an axis that has rows but fewer than
+//! 2 with nonzero velocity of one sign; all runs of an axis and sign at the same |ν_j| (then ν_j
+//! and ν_j|ν_j| are proportional and L, Q cannot be separated; fit one of them with
 //! [`FitModel::LinearOnly`] or [`FitModel::QuadraticOnly`]). An axis with no rows at all is
-//! not an error: its columns are zero and [`DampingFit::axes_without_data`] lists it.
+//! not an error: its columns are zero and [`DampingFit::axes_without_data`] lists it. A table
+//! that cannot be read or parsed is [`EstimateError::Io`] or [`EstimateError::Table`]. This
+//! module uses the hydrodynamic [`Damping`](crate::hydro::Damping) it fits and nothing of the
+//! config layer, which wraps these errors when a vehicle file names a CFD table.
 //!
 //! # Example
 //! ```
@@ -66,20 +69,21 @@
 //! assert_relative_eq!(fit.linear(Sign::Positive)[(0, 0)], 2.0, max_relative = 1e-12);
 //! assert_relative_eq!(fit.quadratic(Sign::Negative)[(0, 0)], 3.0, max_relative = 1e-12);
 //! assert!(fit.to_toml().contains("[damping]"));
-//! # Ok::<(), acutus::config::ConfigError>(())
+//! # Ok::<(), acutus::estimate::EstimateError>(())
 //! ```
 
+mod error;
 mod fit;
 mod table;
 
+pub use error::{EstimateError, FitProblem};
 pub use fit::{DampingFit, FitModel, FitOptions, RSquared, Sign, TermFit};
 pub use table::{Axis, CFD_HEADER, CfdRow, CfdTable, FORCE_LETTERS};
 
-use crate::config::ConfigError;
 use std::path::Path;
 
 /// Reads a CFD table and fits it: [`CfdTable::load`] then [`DampingFit::fit`].
-pub fn fit_file(path: &Path, options: &FitOptions) -> Result<DampingFit, ConfigError> {
+pub fn fit_file(path: &Path, options: &FitOptions) -> Result<DampingFit, EstimateError> {
     let table = CfdTable::load(path)?;
     DampingFit::fit(&table, options)
 }
@@ -135,7 +139,7 @@ mod tests {
         f
     }
 
-    fn fit_text(text: &str, options: &FitOptions) -> Result<DampingFit, ConfigError> {
+    fn fit_text(text: &str, options: &FitOptions) -> Result<DampingFit, EstimateError> {
         let f = write_temp(text);
         fit_file(f.path(), options)
     }
@@ -376,7 +380,15 @@ mod tests {
         );
         assert!(matches!(
             fit_text(&text, &FitOptions::default()),
-            Err(ConfigError::Table { line: None, .. })
+            Err(EstimateError::Fit {
+                axis: Axis::U,
+                sign: Sign::Negative,
+                problem: FitProblem::TooFewRows {
+                    moving: 1,
+                    model: FitModel::LinearAndQuadratic
+                },
+                ..
+            })
         ));
     }
 
@@ -434,125 +446,13 @@ mod tests {
         let text = format!("{}u,1,0,0,0,0,0,0\nu,2,0,0,nan,0,0,0\n", csv_header());
         let f = write_temp(&text);
         let e = fit_file(f.path(), &FitOptions::default()).unwrap_err();
-        assert!(matches!(e, ConfigError::Table { line: Some(4), .. }), "{e}");
+        assert!(
+            matches!(e, EstimateError::Table { line: Some(4), .. }),
+            "{e}"
+        );
         assert!(
             e.to_string()
                 .ends_with(":4: column z_n: expected a finite number, got nan"),
-            "{e}"
-        );
-    }
-
-    #[derive(serde::Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct DampingSection {
-        damping: crate::config::DampingConfig,
-    }
-
-    #[test]
-    fn toml_round_trips_exactly_through_the_vehicle_config() {
-        let (lp, qp) = coupled();
-        // Awkward values: many digits, tiny, huge, negative.
-        let mut ln = lp * (1.0 / 3.0);
-        ln[(1, 4)] = 1e-17;
-        ln[(4, 1)] = -123456.789e10;
-        let qn = qp * std::f64::consts::PI;
-        let d = Damping::asymmetric(lp, qp, ln, qn);
-        let fit = fit_text(&synthesize(&d, &Axis::ALL, || 0.0), &FitOptions::default()).unwrap();
-        let text = fit.to_toml();
-        assert!(
-            text.starts_with("# Fitted by `acutus estimate damping` from "),
-            "{text}"
-        );
-        assert!(
-            !text
-                .split([' ', ',', '[', ']', '\n'])
-                .any(|tok| tok == "-0.0"),
-            "{text}"
-        );
-        let parsed: DampingSection = toml::from_str(&text).unwrap();
-        let c = parsed.damping;
-        assert_eq!(c.linear_si.0, *fit.linear(Sign::Positive));
-        assert_eq!(c.quadratic_si.0, *fit.quadratic(Sign::Positive));
-        assert_eq!(c.linear_negative_si.unwrap().0, *fit.linear(Sign::Negative));
-        assert_eq!(
-            c.quadratic_negative_si.unwrap().0,
-            *fit.quadratic(Sign::Negative)
-        );
-        assert_eq!(c.cfd_table, None);
-    }
-
-    const VEHICLE: &str = "\
-[rigid_body]
-mass_kg = 10.0
-inertia_kg_m2 = [0.1, 1.0, 1.0]
-[restoring]
-buoyancy_n = 98.1
-";
-
-    #[test]
-    fn a_vehicle_fits_its_cfd_table_at_load() {
-        let dir = tempfile::tempdir().unwrap();
-        let (l, q) = coupled();
-        let d = Damping::asymmetric(l, q, l * 2.0, q * 0.5);
-        std::fs::create_dir(dir.path().join("cfd")).unwrap();
-        std::fs::write(
-            dir.path().join("cfd/hull.csv"),
-            synthesize(&d, &Axis::ALL, || 0.0),
-        )
-        .unwrap();
-        let vehicle = dir.path().join("vehicle.toml");
-        std::fs::write(
-            &vehicle,
-            format!("{VEHICLE}[damping]\ncfd_table = \"cfd/hull.csv\"\n"),
-        )
-        .unwrap();
-        let v = crate::config::load_vehicle(&vehicle).unwrap();
-        let got = v.hull().damping();
-        assert_relative_eq!(*got.positive().0, l, epsilon = EXACT);
-        assert_relative_eq!(*got.negative().0, l * 2.0, epsilon = EXACT);
-        assert_relative_eq!(*got.negative().1, q * 0.5, epsilon = EXACT);
-
-        // Explicit zero matrices beside the table are harmless; nonzero ones are an error.
-        std::fs::write(
-            &vehicle,
-            format!(
-                "{VEHICLE}[damping]\ncfd_table = \"cfd/hull.csv\"\nlinear_si = [0, 0, 0, 0, 0, 0]\n"
-            ),
-        )
-        .unwrap();
-        assert!(crate::config::load_vehicle(&vehicle).is_ok());
-        std::fs::write(
-            &vehicle,
-            format!(
-                "{VEHICLE}[damping]\ncfd_table = \"cfd/hull.csv\"\nquadratic_negative_si = [0, 1, 0, 0, 0, 0]\n"
-            ),
-        )
-        .unwrap();
-        let e = crate::config::load_vehicle(&vehicle)
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains(":7: damping.cfd_table must be given without"),
-            "{e}"
-        );
-        assert!(e.contains("damping.quadratic_negative_si"), "{e}");
-
-        // A broken table is reported with its own path and line.
-        std::fs::write(
-            dir.path().join("cfd/hull.csv"),
-            format!("{}u,fast,0,0,0,0,0,0\n", csv_header()),
-        )
-        .unwrap();
-        std::fs::write(
-            &vehicle,
-            format!("{VEHICLE}[damping]\ncfd_table = \"cfd/hull.csv\"\n"),
-        )
-        .unwrap();
-        let e = crate::config::load_vehicle(&vehicle)
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.ends_with("hull.csv:3: column velocity: expected a finite number, got fast"),
             "{e}"
         );
     }

@@ -2,7 +2,7 @@
 //! hydrodynamic wrench measured on the body. The format is specified in the [module
 //! docs](super) and in `docs/cfd-table.md`.
 
-use crate::config::ConfigError;
+use super::EstimateError;
 use nalgebra::Vector6;
 use std::fmt;
 use std::io::Read;
@@ -94,11 +94,11 @@ pub struct CfdTable {
 impl CfdTable {
     /// Reads and validates a CFD table file.
     ///
-    /// Errors are [`ConfigError::Io`] when the file cannot be read and [`ConfigError::Table`]
+    /// Errors are [`EstimateError::Io`] when the file cannot be read and [`EstimateError::Table`]
     /// with the 1-based line (the header is line 1 when nothing precedes it; comment lines are
     /// counted) for anything malformed.
-    pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let file = std::fs::File::open(path).map_err(|source| ConfigError::Io {
+    pub fn load(path: &Path) -> Result<Self, EstimateError> {
+        let file = std::fs::File::open(path).map_err(|source| EstimateError::Io {
             path: path.to_path_buf(),
             source,
         })?;
@@ -107,8 +107,8 @@ impl CfdTable {
 
     /// Parses a CFD table from any reader; `path` is used in messages (and recorded as the
     /// table's source).
-    pub fn from_reader(path: &Path, mut reader: impl Read) -> Result<Self, ConfigError> {
-        let err = |line: Option<u64>, message: String| ConfigError::Table {
+    pub fn from_reader(path: &Path, mut reader: impl Read) -> Result<Self, EstimateError> {
+        let err = |line: Option<u64>, message: String| EstimateError::Table {
             path: path.to_path_buf(),
             line: line.map(|l| l as usize),
             message,
@@ -116,7 +116,10 @@ impl CfdTable {
         let mut bytes = Vec::new();
         reader
             .read_to_end(&mut bytes)
-            .map_err(|e| err(None, format!("cannot read: {e}")))?;
+            .map_err(|source| EstimateError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
         let text = String::from_utf8(bytes).map_err(|e| {
             let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
             let line = valid.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
@@ -227,8 +230,8 @@ impl CfdTable {
     /// Builds a table from rows already in memory (for example synthesized from a model);
     /// `path` names the source in messages and in the fitted TOML's header. Every number must
     /// be finite and there must be at least one row.
-    pub fn from_rows(path: &Path, rows: Vec<CfdRow>) -> Result<Self, ConfigError> {
-        let err = |message: String| ConfigError::Table {
+    pub fn from_rows(path: &Path, rows: Vec<CfdRow>) -> Result<Self, EstimateError> {
+        let err = |message: String| EstimateError::Table {
             path: path.to_path_buf(),
             line: None,
             message,
@@ -301,7 +304,7 @@ mod tests {
 
     const HEADER: &str = "axis,velocity,x_n,y_n,z_n,k_n_m,m_n_m,n_n_m\n";
 
-    fn parse(text: &str) -> Result<CfdTable, ConfigError> {
+    fn parse(text: &str) -> Result<CfdTable, EstimateError> {
         CfdTable::from_reader(Path::new("cfd.csv"), text.as_bytes())
     }
 
@@ -407,6 +410,17 @@ mod tests {
             .to_string();
         // The OS error is the source, printed once by main, not repeated in the message.
         assert_eq!(e, "/nonexistent/cfd.csv: cannot read");
+        // So is a reader's.
+        struct Failing;
+        impl Read for Failing {
+            fn read(&mut self, _: &mut [u8]) -> std::io::Result<usize> {
+                Err(std::io::Error::other("device gone"))
+            }
+        }
+        let e = CfdTable::from_reader(Path::new("cfd.csv"), Failing).unwrap_err();
+        assert_eq!(e.to_string(), "cfd.csv: cannot read");
+        let source = std::error::Error::source(&e).map(|s| s.to_string());
+        assert_eq!(source.as_deref(), Some("device gone"));
     }
 
     #[test]

@@ -6,6 +6,7 @@ mod aerial;
 mod analytic;
 mod bad_inputs;
 mod blend;
+mod cfd_damping;
 mod cli;
 mod determinism;
 mod examples;
