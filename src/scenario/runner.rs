@@ -257,6 +257,7 @@ pub struct RunOutcome {
 
 /// A run that failed, with what it had reached (observers have seen every finite sample).
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum RunError {
     /// The physics failed.
     #[error(transparent)]
