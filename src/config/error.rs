@@ -1,5 +1,9 @@
-//! Errors for input files, with the file, key path, line, constraint and value.
+//! Errors for input files, with the file, key path, line, constraint and value. Wraps the
+//! errors of the layers the config layer calls while loading: a table's values
+//! ([`TableError`], math) and a CFD table's fit ([`EstimateError`], estimate).
 
+use crate::estimate::EstimateError;
+use crate::math::TableError;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -50,6 +54,14 @@ pub enum ConfigError {
         /// What is wrong, naming the column where relevant.
         message: String,
     },
+    /// A table's values break a constraint of [`Table`](crate::math::Table); the error names
+    /// the table's file.
+    #[error(transparent)]
+    TableValues(#[from] TableError),
+    /// A CFD table named by a vehicle file (`damping.cfd_table`) cannot be read or fitted; the
+    /// error names the table's file and, where known, its line.
+    #[error(transparent)]
+    Estimate(#[from] EstimateError),
 }
 
 struct Line(Option<usize>);
@@ -71,6 +83,8 @@ impl ConfigError {
             | ConfigError::Parse { path, .. }
             | ConfigError::Invalid { path, .. }
             | ConfigError::Table { path, .. } => path,
+            ConfigError::TableValues(e) => &e.table,
+            ConfigError::Estimate(e) => e.path(),
         }
     }
 }
