@@ -1,29 +1,12 @@
 //! Streaming CSV time series: one row per output sample, written as the run goes, so memory
-//! does not grow with run length.
+//! does not grow with run length. The header's names come from [`super::schema`]; the values
+//! of each row are the caller's (`scenario`'s recorder), in the same order.
 
+use super::schema::STATE_COLUMNS;
 use super::{OutputError, PendingFile};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
-
-/// The first 14 columns of every time series, in order (SI units, radians):
-/// time; NED position; ZYX Euler angles; body velocities; body rates; ζ (1 in air, 0 in water).
-pub const STATE_COLUMNS: [&str; 14] = [
-    "t_s",
-    "x_m",
-    "y_m",
-    "z_m",
-    "phi_rad",
-    "theta_rad",
-    "psi_rad",
-    "u_m_s",
-    "v_m_s",
-    "w_m_s",
-    "p_rad_s",
-    "q_rad_s",
-    "r_rad_s",
-    "zeta",
-];
 
 /// Writes rows of numbers under a header to a [`PendingFile`]. Floats are written in the
 /// shortest form that reads back to the same f64 (`ryu`: `0.0`, `-0.0`, `0.1`, `1e21`,

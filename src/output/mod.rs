@@ -4,9 +4,11 @@
 mod atomic;
 mod csv_recorder;
 pub mod plot;
+pub mod schema;
 
 pub use atomic::PendingFile;
-pub use csv_recorder::{CsvRecorder, STATE_COLUMNS};
+pub use csv_recorder::CsvRecorder;
+pub use schema::STATE_COLUMNS;
 
 use std::path::PathBuf;
 

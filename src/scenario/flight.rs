@@ -14,12 +14,7 @@ pub const LOOPS: [&str; 4] = ["altitude", "roll", "pitch", "yaw"];
 
 /// The CSV columns of the setpoints, in setpoint order: altitude in m (positive up), the
 /// angles in degrees.
-pub(crate) const SETPOINT_COLUMNS: [&str; 4] = [
-    "altitude_ref_m",
-    "roll_ref_deg",
-    "pitch_ref_deg",
-    "yaw_ref_deg",
-];
+pub(crate) const SETPOINT_COLUMNS: [&str; 4] = crate::output::schema::SETPOINT_COLUMNS;
 
 /// The most samples a flight keeps for its metrics when the number it will take is not known
 /// in advance (a `transition`'s flight phase, which ends at an event): 65 536 samples of 72

@@ -25,7 +25,7 @@ pub use transition::{ArmMotion, Arms, Phase, PhaseKind, Transition, Until};
 
 use crate::Error;
 use crate::config::{ConfigError, Overrides, ScenarioKind, Source};
-use crate::output::{CsvRecorder, OutputError, write_json};
+use crate::output::{CsvRecorder, OutputError, schema, write_json};
 use crate::vehicle::{State, StateVector, Vehicle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -331,14 +331,14 @@ pub fn actuator_columns(vehicle: &Vehicle) -> Vec<String> {
     let mut cols: Vec<String> = vehicle
         .surfaces()
         .iter()
-        .map(|s| format!("{}_deg", s.name()))
+        .map(|s| schema::SURFACE_DEFLECTION.column(s.name()))
         .collect();
     for t in vehicle.thrusters() {
-        cols.push(format!("{}_v", t.name()));
-        cols.push(format!("{}_thrust_n", t.name()));
+        cols.push(schema::THRUSTER_VOLTAGE.column(t.name()));
+        cols.push(schema::THRUSTER_THRUST.column(t.name()));
     }
     for r in vehicle.rotors() {
-        cols.push(format!("{}_rpm", r.name()));
+        cols.push(schema::ROTOR_SPEED.column(r.name()));
     }
     cols
 }

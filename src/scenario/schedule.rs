@@ -195,13 +195,9 @@ impl Driver for Schedule {
         if self.wrench.is_none() {
             return Vec::new();
         }
-        let names: [&str; 6] = match self.frame {
-            WrenchFrame::Body => [
-                "fx_b_n", "fy_b_n", "fz_b_n", "mx_b_n_m", "my_b_n_m", "mz_b_n_m",
-            ],
-            WrenchFrame::Ned => [
-                "fx_n_n", "fy_n_n", "fz_n_n", "mx_n_n_m", "my_n_n_m", "mz_n_n_m",
-            ],
+        let names = match self.frame {
+            WrenchFrame::Body => crate::output::schema::WRENCH_BODY_COLUMNS,
+            WrenchFrame::Ned => crate::output::schema::WRENCH_NED_COLUMNS,
         };
         names.iter().map(|s| s.to_string()).collect()
     }

@@ -375,7 +375,8 @@ impl Driver for Transition {
     /// `phase`, `arms`, then a flight's setpoint columns (`altitude_ref_m`, `roll_ref_deg`,
     /// `pitch_ref_deg`, `yaw_ref_deg`), NaN outside the flight phases.
     fn extra_columns(&self) -> Vec<String> {
-        let mut columns = vec!["phase".to_string(), "arms".to_string()];
+        use crate::output::schema::{ARMS, PHASE};
+        let mut columns = vec![PHASE.to_string(), ARMS.to_string()];
         columns.extend(crate::scenario::flight::SETPOINT_COLUMNS.map(String::from));
         columns
     }
