@@ -109,15 +109,11 @@ impl CsvRecorder {
     /// nothing is written).
     pub fn write_row(&mut self, row: &[f64]) -> Result<(), OutputError> {
         if row.len() != self.width {
-            let e = std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                format!(
-                    "a row of {} numbers under {} columns",
-                    row.len(),
-                    self.width
-                ),
-            );
-            return Err(OutputError::io(self.pending.temp_path(), "write", e));
+            return Err(OutputError::RowWidth {
+                path: self.pending.temp_path().to_path_buf(),
+                numbers: row.len(),
+                columns: self.width,
+            });
         }
         self.line.clear();
         for (k, (v, prev)) in row.iter().zip(self.previous.iter_mut()).enumerate() {

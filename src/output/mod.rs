@@ -26,6 +26,16 @@ pub enum OutputError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// A row handed to the [`CsvRecorder`] does not fit its header.
+    #[error("{}: cannot write a row of {numbers} numbers under {columns} columns", path.display())]
+    RowWidth {
+        /// The file being written.
+        path: PathBuf,
+        /// The numbers in the row.
+        numbers: usize,
+        /// The columns of the header.
+        columns: usize,
+    },
 }
 
 impl OutputError {
