@@ -1,13 +1,26 @@
-//! Output: files written under a temporary name and renamed into place on success, the
-//! streaming CSV recorder, the JSON summary and the figures ([`plot`]).
+//! Output: what a run writes and how it is read back for its figures.
+//!
+//! - [`schema`]: the CSV columns (names, units, order), used by the writer and the figures;
+//! - `csv_recorder` ([`CsvRecorder`]): the streaming time series; `atomic` ([`PendingFile`]):
+//!   files written under a temporary name and renamed into place on success; [`write_json`]:
+//!   the summary;
+//! - [`plot`]: the figures of a run directory, from `run` (the reader of `summary.json` and
+//!   the case CSVs), `figures` (what each scenario kind draws) and `render` (plotters).
+//!
+//! It depends on no other module of the crate; the scenario runner uses it to write, the CLI
+//! to plot.
 
 mod atomic;
 mod csv_recorder;
+mod figures;
 pub mod plot;
+mod render;
+mod run;
 pub mod schema;
 
 pub use atomic::PendingFile;
 pub use csv_recorder::CsvRecorder;
+pub use run::RunDataError;
 pub use schema::STATE_COLUMNS;
 
 use std::path::PathBuf;
@@ -25,6 +38,25 @@ pub enum OutputError {
         action: String,
         /// The operating-system error.
         source: std::io::Error,
+    },
+    /// A file of a run's output directory reads but does not hold what `acutus run` writes
+    /// (`acutus plot`).
+    #[error("{}: cannot {action}", path.display())]
+    Run {
+        /// `summary.json` or the case CSV.
+        path: PathBuf,
+        /// What was being done ("read as a time series", "plot").
+        action: &'static str,
+        /// What is wrong with the data.
+        source: RunDataError,
+    },
+    /// The plotting backend failed to draw a figure.
+    #[error("{}: cannot draw", path.display())]
+    Draw {
+        /// The figure's file.
+        path: PathBuf,
+        /// The backend's error.
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A row handed to the [`CsvRecorder`] does not fit its header.
     #[error("{}: cannot write a row of {numbers} numbers under {columns} columns", path.display())]

@@ -1,0 +1,196 @@
+//! Where things go in a panel: the axis ranges (padded data spans, equal scales for tracks)
+//! and the corner of the legend, chosen where it hides no data or given room above the data
+//! (below it on a depth axis); and the text of tick labels.
+
+use super::LEGEND_FONT;
+use crate::output::figures::{Panel, YAxis};
+use plotters::chart::SeriesLabelPosition;
+
+/// A tick label for a value on an axis spanning `span`: as many decimals as the tick spacing
+/// needs, trailing zeros dropped.
+pub(super) fn tick(v: f64, span: f64) -> String {
+    let step = span / 8.0;
+    let decimals = if step > 0.0 && step.is_finite() {
+        (1.0 - step.log10().floor()).clamp(0.0, 8.0) as usize
+    } else {
+        3
+    };
+    let mut s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s = s.trim_end_matches('0').trim_end_matches('.').to_owned();
+    }
+    if s == "-0" { "0".to_owned() } else { s }
+}
+
+/// `[lo, hi]` widened by `pad` of its span on each side; a flat range is opened around its
+/// value.
+pub(super) fn padded((lo, hi): (f64, f64), pad: f64) -> (f64, f64) {
+    if !lo.is_finite() || !hi.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let span = hi - lo;
+    // Spans below 1e-6 of the plotted unit (m, deg, V, rpm) or of the values are rounding
+    // noise (a roll of 1e-12 deg in a pitch step): drawn flat, not magnified to fill the panel.
+    if span <= 1e-6 * lo.abs().max(hi.abs()).max(1.0) {
+        let d = (0.1 * lo.abs()).max(1.0);
+        return (lo - d, hi + d);
+    }
+    (lo - pad * span, hi + pad * span)
+}
+
+pub(super) fn data_span<'a>(points: impl Iterator<Item = &'a f64>) -> (f64, f64) {
+    points
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        })
+}
+
+/// The axis ranges of a panel and where its legend goes.
+pub(super) struct Ranges {
+    /// The horizontal axis.
+    pub x: (f64, f64),
+    /// The vertical axis.
+    pub y: (f64, f64),
+    /// The secondary vertical axis (0 to 1 when there is none).
+    pub secondary: (f64, f64),
+    /// The legend's corner.
+    pub legend: SeriesLabelPosition,
+}
+
+/// The axis ranges for a plotting area of `w` × `h` pixels, with room for the legend in a
+/// corner free of data: the emptiest corner when one is empty, else space made above the
+/// data (below it on a depth axis).
+pub(super) fn ranges(panel: &Panel, w: f64, h: f64) -> Ranges {
+    let all = || panel.series.iter().flat_map(|s| s.points.iter());
+    let mut xr = panel
+        .x_range
+        .unwrap_or_else(|| padded(data_span(all().map(|p| &p.0)), 0.04));
+    let mut yr = panel
+        .y_range
+        .unwrap_or_else(|| padded(data_span(all().map(|p| &p.1)), 0.06));
+    if panel.equal_aspect {
+        let (sx, sy) = (xr.1 - xr.0, yr.1 - yr.0);
+        if sx / w > sy / h {
+            let grow = sx / w * h - sy;
+            yr = (yr.0 - grow / 2.0, yr.1 + grow / 2.0);
+        } else {
+            let grow = sy / h * w - sx;
+            xr = (xr.0 - grow / 2.0, xr.1 + grow / 2.0);
+        }
+    }
+    let (legend_w, legend_h) = legend_size(panel);
+    let (fw, fh) = ((legend_w / w).min(0.9), (legend_h / h).min(0.9));
+    let corners = [
+        (
+            SeriesLabelPosition::UpperRight,
+            1.0 - fw,
+            1.0,
+            1.0 - fh,
+            1.0,
+        ),
+        (SeriesLabelPosition::UpperLeft, 0.0, fw, 1.0 - fh, 1.0),
+        (SeriesLabelPosition::LowerRight, 1.0 - fw, 1.0, 0.0, fh),
+        (SeriesLabelPosition::LowerLeft, 0.0, fw, 0.0, fh),
+    ];
+    let mut sr = panel.secondary.as_ref().map_or((0.0, 1.0), |sec| sec.range);
+    let normalised = normalised_samples(panel, xr, yr, sr);
+    let count = |&(_, x0, x1, y0, y1): &(SeriesLabelPosition, f64, f64, f64, f64)| {
+        normalised
+            .iter()
+            .filter(|(x, y)| *x >= x0 && *x <= x1 && *y >= y0 && *y <= y1)
+            .count()
+    };
+    let counts: Vec<usize> = corners.iter().map(count).collect();
+    let best = (0..4).min_by_key(|&i| counts[i]).unwrap_or(0);
+    if counts[best] == 0 || panel.equal_aspect || panel.y_range.is_some() {
+        return Ranges {
+            x: xr,
+            y: yr,
+            secondary: sr,
+            legend: corners[best].0.clone(),
+        };
+    }
+    // Both vertical axes grow alike, so the secondary series also leaves the room free.
+    let grow = 1.0 / (1.0 - fh.min(0.5));
+    let legend = if panel.y_axis == YAxis::Depth {
+        // Below the data: a depth axis should not reach into the air.
+        yr.0 = yr.1 - (yr.1 - yr.0) * grow;
+        sr.0 = sr.1 - (sr.1 - sr.0) * grow;
+        SeriesLabelPosition::LowerRight
+    } else {
+        yr.1 = yr.0 + (yr.1 - yr.0) * grow;
+        sr.1 = sr.0 + (sr.1 - sr.0) * grow;
+        SeriesLabelPosition::UpperRight
+    };
+    Ranges {
+        x: xr,
+        y: yr,
+        secondary: sr,
+        legend,
+    }
+}
+
+/// The legend box's size, px, estimated from its longest label and its number of entries.
+fn legend_size(panel: &Panel) -> (f64, f64) {
+    let mut labels: Vec<&str> = panel.series.iter().map(|s| s.label.as_str()).collect();
+    if let Some(sec) = &panel.secondary {
+        labels.push(&sec.series.label);
+    }
+    if let Some(shading) = &panel.shading {
+        labels.push(&shading.label);
+    }
+    let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    let w = 60.0 + 0.6 * LEGEND_FONT as f64 * chars as f64;
+    let h = 20.0 + labels.len() as f64 * (LEGEND_FONT as f64 + 8.0);
+    (w, h)
+}
+
+/// The lines of the panel sampled every 1 % of the panel size, in the unit square of
+/// the ranges, to find a corner where the legend hides no data.
+fn normalised_samples(
+    panel: &Panel,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    sr: (f64, f64),
+) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut add = |points: &[(f64, f64)], yr: (f64, f64)| {
+        let unit = |&(x, y): &(f64, f64)| ((x - xr.0) / (xr.1 - xr.0), (y - yr.0) / (yr.1 - yr.0));
+        let mut previous: Option<(f64, f64)> = None;
+        for p in points.iter().map(unit) {
+            if let Some(a) = previous {
+                let steps = ((p.0 - a.0).hypot(p.1 - a.1) / 0.01)
+                    .ceil()
+                    .clamp(1.0, 200.0);
+                for k in 1..steps as usize {
+                    let f = k as f64 / steps;
+                    out.push((a.0 + f * (p.0 - a.0), a.1 + f * (p.1 - a.1)));
+                }
+            }
+            out.push(p);
+            previous = Some(p);
+        }
+    };
+    for s in &panel.series {
+        add(&s.points, yr);
+    }
+    if let Some(sec) = &panel.secondary {
+        add(&sec.series.points, sr);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_have_the_decimals_the_spacing_needs() {
+        assert_eq!(tick(25.0, 200.0), "25");
+        assert_eq!(tick(0.25, 2.0), "0.25");
+        assert_eq!(tick(0.30000000000000004, 2.0), "0.3");
+        assert_eq!(tick(-0.0, 10.0), "0");
+        assert_eq!(tick(-1e-12, 10.0), "0");
+    }
+}
