@@ -443,3 +443,78 @@ fn plot_names_a_csv_that_lacks_a_column() {
         "stderr: {stderr}"
     );
 }
+
+#[test]
+fn plot_names_a_csv_whose_row_has_the_wrong_length() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("summary.json"),
+        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
+    )
+    .unwrap();
+    let header = acutus::output::STATE_COLUMNS.join(",");
+    let row = vec!["0.0"; 14].join(",");
+    std::fs::write(
+        dir.path().join("s.csv"),
+        format!("{header}\n{row}\n1.0,2.0\n"),
+    )
+    .unwrap();
+    let o = acutus([OsStr::new("plot"), dir.path().as_os_str()]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("s.csv: cannot read as a time series")
+            && stderr.contains("found record with 2 fields")
+            && stderr.contains("line: 3"),
+        "stderr: {stderr}"
+    );
+    assert!(!dir.path().join("plots").exists(), "nothing is written");
+}
+
+#[test]
+fn a_data_error_is_a_run_error_naming_the_file_and_the_column() {
+    use acutus::output::{OutputError, RunDataError, plot::plot_dir, schema};
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("summary.json"),
+        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("s.csv"), "t_s,x_m\n0.0,0.0\n").unwrap();
+    match plot_dir(dir.path()) {
+        Err(OutputError::Run {
+            path,
+            source: RunDataError::MissingColumn { column },
+            ..
+        }) => {
+            assert_eq!(path, dir.path().join("s.csv"));
+            assert_eq!(column, schema::Y_M);
+        }
+        other => panic!("expected a missing column, got {other:?}"),
+    }
+    std::fs::write(
+        dir.path().join("summary.json"),
+        r#"{"scenario": "s", "kind": "sailing", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("s.csv"),
+        format!(
+            "{}\n{}\n",
+            schema::STATE_COLUMNS.join(","),
+            vec!["0.0"; 14].join(",")
+        ),
+    )
+    .unwrap();
+    match plot_dir(dir.path()) {
+        Err(OutputError::Run {
+            path,
+            action,
+            source: RunDataError::UnknownKind { kind },
+        }) => {
+            assert_eq!(path, dir.path().join("summary.json"));
+            assert_eq!((action, kind.as_str()), ("plot", "sailing"));
+        }
+        other => panic!("expected an unknown kind, got {other:?}"),
+    }
+}
