@@ -12,6 +12,7 @@ mod determinism;
 mod examples;
 mod in_memory;
 mod integrators;
+mod layers;
 mod invariants;
 mod no_panic;
 mod plots;
