@@ -11,6 +11,7 @@
 //!
 //! `cargo bench --bench scenario -- --warm-up-time 1 --measurement-time 3`
 
+use acutus::config::{Overrides, Source};
 use acutus::fixtures;
 use acutus::output::CsvRecorder;
 use acutus::scenario::Scenario;
@@ -27,11 +28,7 @@ fn simulate(sc: &Scenario) -> u64 {
 
 fn whole_scenario(c: &mut Criterion) {
     let sc = fixtures::turning_circle_sweep();
-    let every_step = {
-        let mut s = sc.clone();
-        s.settings.decimation = 1;
-        s
-    };
+    let every_step = sc.clone().with_decimation(1).expect("a valid decimation");
     let dir = tempfile::tempdir().expect("temporary directory");
     let mut g = c.benchmark_group("scenario");
     // One iteration is 210 000 steps (0.1-0.3 s): ten samples give a median.
@@ -55,11 +52,24 @@ fn whole_scenario(c: &mut Criterion) {
     g.finish();
 }
 
-/// The 35° case alone over `steps` steps of 0.01 s.
+/// The 35° case alone over `steps` steps of 0.01 s: the shipped sweep with its duration so set
+/// (before validation, as every check must see it), and its last case kept.
 fn one_case(steps: u64) -> Scenario {
-    let mut sc = fixtures::turning_circle_sweep();
-    sc.cases.drain(..sc.cases.len() - 1);
-    sc.settings.duration_s = steps as f64 * sc.settings.dt_s;
+    let path = fixtures::crate_dir().join("data/scenarios/turning-circle.toml");
+    let text = std::fs::read_to_string(&path)
+        .expect("the shipped turning-circle scenario")
+        .replace(
+            "duration_s = 300.0",
+            &format!("duration_s = {:?}", steps as f64 * 0.01),
+        );
+    let mut sc = Scenario::from_source(&Source::from_text(&path, text), &Overrides::default())
+        .expect("the shipped turning-circle scenario is valid");
+    let last = sc.cases().len() - 1;
+    let mut k = 0;
+    sc.retain_cases(|_| {
+        k += 1;
+        k > last
+    });
     assert_eq!(sc.total_steps(), steps);
     sc
 }
@@ -85,7 +95,11 @@ fn sweep_cases(c: &mut Criterion) {
     g.sample_size(10);
     for n in [1usize, 2, 4, 7] {
         let mut sc = all.clone();
-        sc.cases.truncate(n);
+        let mut k = 0;
+        sc.retain_cases(|_| {
+            k += 1;
+            k <= n
+        });
         g.throughput(Throughput::Elements(sc.total_steps()));
         g.bench_with_input(BenchmarkId::new("turning_circle_300s", n), &sc, |b, sc| {
             b.iter(|| simulate(black_box(sc)))

@@ -7,9 +7,7 @@
 //! `cargo run --release --example 01_build_vehicle_in_code`
 
 use acutus::actuators::{ControlSurface, SurfaceKind, Thruster};
-use acutus::config::InputTiming;
 use acutus::hydro::{AddedMass, Damping, Restoring};
-use acutus::integrator::Method;
 use acutus::math::{EulerZyx, Extrapolation, Table};
 use acutus::rigid_body::RigidBody;
 use acutus::scenario::{
@@ -112,14 +110,10 @@ pub fn run() -> f64 {
     let mut rudders = [false; acutus::actuators::MAX_SURFACES];
     rudders[0] = true;
     let mut turn = TurningCircle::new(base, rudders, 20f64.to_radians(), &x0);
-    let settings = RunSettings {
-        method: Method::Rk4,
-        dt_s: 0.01,
-        duration_s: 200.0,
-        input_timing: InputTiming::Held,
-        decimation: 1,
-        t0_s: 0.0,
-    };
+    // RK4 at 0.01 s, inputs held over each step (the defaults), for 200 s.
+    let settings = RunSettings::default()
+        .with_duration_s(200.0)
+        .expect("a valid duration");
     simulate(&v, &settings, &x0, &mut turn, &mut NoObserver).expect("the turn runs");
     turn.track().to_json()["steady_turning_diameter_m"]
         .as_f64()

@@ -6,8 +6,7 @@
 //!
 //! `cargo run --release --example 02_sweep_parameter`
 
-use acutus::config::{InputTiming, Source, VehicleConfig};
-use acutus::integrator::Method;
+use acutus::config::{Source, VehicleConfig};
 use acutus::math::EulerZyx;
 use acutus::scenario::{
     ActuatorSchedule, Observer, RunSettings, Sample, Schedule, Signal, simulate,
@@ -54,14 +53,10 @@ pub fn run() -> Vec<(f64, f64, f64, f64)> {
             }
             let mut mean = Mean(0.0, 0.0, 0);
             let x0 = State::at_rest(Vector3::new(0.0, 0.0, 30.0), EulerZyx::default()).to_vector();
-            let settings = RunSettings {
-                method: Method::Rk4,
-                dt_s: 0.01,
-                duration_s: 60.0,
-                input_timing: InputTiming::Held,
-                decimation: 1,
-                t0_s: 0.0,
-            };
+            // RK4 at 0.01 s, inputs held over each step (the defaults), for 60 s.
+            let settings = RunSettings::default()
+                .with_duration_s(60.0)
+                .expect("a valid duration");
             simulate(&v, &settings, &x0, &mut driver, &mut mean).expect("the run completes");
             (x_b, trim, mean.0 / mean.2 as f64, mean.1 / mean.2 as f64)
         })

@@ -6,8 +6,7 @@
 //!
 //! `cargo run --release --example 03_custom_controller`
 
-use acutus::config::{InputTiming, load_vehicle};
-use acutus::integrator::Method;
+use acutus::config::load_vehicle;
 use acutus::math::EulerZyx;
 use acutus::scenario::{Driver, Flow, NoObserver, RunSettings, simulate};
 use acutus::vehicle::{Inputs, State, StateVector};
@@ -52,14 +51,10 @@ pub fn run() -> f64 {
         integral: 0.0,
         flap_rad: 0.0,
     };
-    let settings = RunSettings {
-        method: Method::Rk4,
-        dt_s: 0.01,
-        duration_s: 120.0,
-        input_timing: InputTiming::Held,
-        decimation: 1,
-        t0_s: 0.0,
-    };
+    // RK4 at 0.01 s, inputs held over each step (the defaults), for 120 s.
+    let settings = RunSettings::default()
+        .with_duration_s(120.0)
+        .expect("a valid duration");
     let out = simulate(&v, &settings, &x0, &mut hold, &mut NoObserver).expect("the run completes");
     out.state[2]
 }

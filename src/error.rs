@@ -2,7 +2,7 @@
 
 use crate::config::ConfigError;
 use crate::output::OutputError;
-use crate::scenario::SimError;
+use crate::scenario::{SettingsError, SimError};
 
 /// Any failure of the library, with the process exit code it maps to.
 #[derive(Debug, thiserror::Error)]
@@ -17,6 +17,9 @@ pub enum Error {
     /// Results could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// Run settings built in code are out of range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
 }
 
 impl Error {
@@ -24,7 +27,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Sim(_) => 1,
-            Error::Config(_) | Error::Output(_) => 2,
+            Error::Config(_) | Error::Output(_) | Error::Settings(_) => 2,
         }
     }
 }

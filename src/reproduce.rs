@@ -107,15 +107,8 @@ fn num(v: &Value) -> f64 {
 
 /// The corrections applied one at a time (and all together) to the as-published vehicle.
 pub fn corrections(data: &Path) -> Result<Vec<CorrectionRow>, Error> {
-    let zz = Scenario::load(
-        &data.join("scenarios/icinco2019/zigzag.toml"),
-        &Overrides::default(),
-    )?;
-    let mut tc = Scenario::load(
-        &data.join("scenarios/icinco2019/turning-circle.toml"),
-        &Overrides::default(),
-    )?;
-    tc.cases.retain(|c| c.name.ends_with("-35deg"));
+    let zz = Source::load(&data.join("scenarios/icinco2019/zigzag.toml"))?;
+    let tc = Source::load(&data.join("scenarios/icinco2019/turning-circle.toml"))?;
     let mut rows = vec![("none (as published)".to_string(), variant(data, &[])?)];
     for c in CORRECTIONS {
         rows.push((c.to_string(), variant(data, &[c])?));
@@ -123,10 +116,11 @@ pub fn corrections(data: &Path) -> Result<Vec<CorrectionRow>, Error> {
     rows.push(("all of the above".to_string(), variant(data, &CORRECTIONS)?));
     let mut out = Vec::with_capacity(rows.len());
     for (name, v) in rows {
-        let mut z = zz.clone();
-        z.vehicle = v.clone();
-        let mut t = tc.clone();
-        t.vehicle = v;
+        // Every variant has the surfaces and thrusters (names, kinds, command limits) of the
+        // vehicle the scenarios name, so they validate to the same cases on it.
+        let z = Scenario::from_source_with_vehicle(&zz, &Overrides::default(), v.clone())?;
+        let mut t = Scenario::from_source_with_vehicle(&tc, &Overrides::default(), v)?;
+        t.retain_cases(|c| c.name().ends_with("-35deg"));
         let zr = z.simulate_all().remove(0)?;
         let tr = t.simulate_all().remove(0)?;
         let (zm, tm) = (&zr.metrics, &tr.metrics);

@@ -131,14 +131,10 @@ fn run(steps: u64, timing: InputTiming) -> usize {
         .map(|t| Vector6::new(0.5 * t, 0.0, 0.2, 0.0, 0.0, 0.01 * t))
         .collect();
     let mut driver = Schedule::new(WrenchFrame::Body, Some(PiecewiseLinear::new(ts, ws)));
-    let settings = RunSettings {
-        method: Method::Rk4,
-        dt_s: 0.01,
-        duration_s: steps as f64 * 0.01,
-        input_timing: timing,
-        decimation: 1,
-        t0_s: 0.0,
-    };
+    let settings = RunSettings::default()
+        .with_duration_s(steps as f64 * 0.01)
+        .expect("a valid duration")
+        .with_input_timing(timing);
     let x0: StateVector = fixtures::cylinder_in_motion();
     let mut obs = Discard(0);
     let (n, out) =

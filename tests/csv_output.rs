@@ -161,8 +161,8 @@ fn shipped_runs_are_written_as_the_csv_crate_writes_them() {
         let sc = Scenario::load(&root.join(rel), &Overrides::default()).unwrap();
         let dir = tempfile::tempdir().unwrap();
         sc.run(dir.path()).unwrap();
-        for case in &sc.cases {
-            let path = dir.path().join(format!("{}.csv", case.name));
+        for case in sc.cases() {
+            let path = dir.path().join(format!("{}.csv", case.name()));
             let bytes = std::fs::read(&path).unwrap();
             let (names, rows) = read_back(&path);
             assert!(rows.len() > 100, "{rel}: {} rows", rows.len());

@@ -18,12 +18,20 @@ const MAX_STEPS: u64 = 5_000;
 static PATH: LazyLock<PathBuf> =
     LazyLock::new(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenarios/fuzz.toml"));
 
+/// The CLI's overrides: none, and the corrected Acutus for a scenario that names no vehicle.
+static OVERRIDES: LazyLock<Overrides> = LazyLock::new(|| Overrides {
+    default_vehicle: Some(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/vehicles/acutus/vehicle.toml"),
+    ),
+    ..Overrides::default()
+});
+
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
     let src = Source::from_text(&PATH, text.to_string());
-    let Ok(scenario) = Scenario::from_source(&src, &Overrides::default()) else {
+    let Ok(scenario) = Scenario::from_source(&src, &OVERRIDES) else {
         return;
     };
     if scenario.total_steps() <= MAX_STEPS {

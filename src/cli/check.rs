@@ -8,32 +8,37 @@ use nalgebra::{Matrix6, SymmetricEigen, Vector3};
 use std::io::Write;
 use std::path::Path;
 
-pub(super) fn check(path: &Path, out: &mut dyn Write) -> Result<(), CliError> {
+/// Checks `path`; a scenario is loaded with `overrides` (the CLI's default vehicle).
+pub(super) fn check(
+    path: &Path,
+    overrides: &Overrides,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
     let src = Source::load(path)?;
     // A scenario is recognised by its `kind` key; anything else is checked as a vehicle, so a
     // malformed file gets the vehicle parser's message with its line and column.
     let is_scenario =
         toml::from_str::<toml::Table>(src.text()).is_ok_and(|t| t.contains_key("kind"));
     if is_scenario {
-        let sc = Scenario::load(path, &Overrides::default())?;
+        let sc = Scenario::load(path, overrides)?;
         writeln!(out, "{}: valid scenario", path.display())?;
-        writeln!(out, "  name {}, kind {}", sc.name, sc.kind.as_str())?;
-        let s = &sc.settings;
+        writeln!(out, "  name {}, kind {}", sc.name(), sc.kind().as_str())?;
+        let s = sc.settings();
         writeln!(
             out,
             "  {} s at dt = {} s ({} steps) with {}, inputs {}, every {} step(s) recorded",
-            s.duration_s,
-            s.dt_s,
+            s.duration_s(),
+            s.dt_s(),
             s.steps(),
-            s.method,
-            match s.input_timing {
+            s.method(),
+            match s.input_timing() {
                 crate::config::InputTiming::Held => "held over each step",
                 crate::config::InputTiming::Stage => "evaluated at stage times",
             },
-            s.decimation
+            s.decimation()
         )?;
-        writeln!(out, "  vehicle {}", sc.vehicle_path.display())?;
-        describe_vehicle(&sc.vehicle, out)?;
+        writeln!(out, "  vehicle {}", sc.vehicle_path().display())?;
+        describe_vehicle(sc.vehicle(), out)?;
     } else {
         let v = load_vehicle(path)?;
         writeln!(out, "{}: valid vehicle", path.display())?;

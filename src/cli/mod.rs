@@ -72,9 +72,18 @@ pub enum Command {
 }
 
 /// The vehicle a scenario without a `vehicle` key uses: the corrected Acutus of the crate's
-/// data directory.
+/// data directory. Resolved here and passed to the library as [`Overrides::default_vehicle`].
 pub fn default_vehicle_path() -> PathBuf {
     list::crate_data_dir().join("vehicles/acutus/vehicle.toml")
+}
+
+/// The overrides of a scenario command: the given ones, and the default vehicle.
+fn scenario_overrides(vehicle: Option<PathBuf>, dt_s: Option<f64>) -> Overrides {
+    Overrides {
+        vehicle,
+        dt_s,
+        default_vehicle: Some(default_vehicle_path()),
+    }
 }
 
 /// Arguments of `acutus reproduce`.
@@ -191,7 +200,7 @@ impl From<std::io::Error> for CliError {
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
         Command::Run(a) => run_scenario(a, out),
-        Command::Check(a) => check::check(&a.file, out),
+        Command::Check(a) => check::check(&a.file, &scenario_overrides(None, None), out),
         Command::Estimate(a) => estimate::estimate(a, out),
         Command::Plot(a) => plot::plot(a, out),
         Command::List(a) => list::list(a.dir, out),
@@ -206,14 +215,11 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let overrides = Overrides {
-        vehicle: a.vehicle,
-        dt_s: a.dt,
-    };
+    let overrides = scenario_overrides(a.vehicle, a.dt);
     let scenario = Scenario::load(&a.scenario, &overrides)?;
     let dir = a
         .output
-        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+        .unwrap_or_else(|| PathBuf::from("out").join(scenario.name()));
     let bar = progress::Bar::new(
         scenario.total_steps(),
         !a.quiet && std::io::stderr().is_terminal(),
@@ -226,12 +232,12 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         writeln!(
             out,
             "{}: {} case(s), {} s at dt = {} s with {}, vehicle {}",
-            scenario.name,
+            scenario.name(),
             cases,
-            scenario.settings.duration_s,
-            scenario.settings.dt_s,
-            scenario.settings.method,
-            scenario.vehicle.name()
+            scenario.settings().duration_s(),
+            scenario.settings().dt_s(),
+            scenario.settings().method(),
+            scenario.vehicle().name()
         )?;
         writeln!(out, "wrote {}", dir.display())?;
     }

@@ -13,11 +13,14 @@ pub use actuators::{ControlSurfaceConfig, RotorConfig, ThrusterConfig};
 pub use autopilot::{AutopilotConfig, CascadeConfig, CommandMixerConfig, DirectConfig, PidConfig};
 pub use error::ConfigError;
 pub use matrix::SquareMatrix;
+pub(crate) use scenario::missing_section;
 pub use scenario::{
-    ArmsConfig, FlightConfig, HoverConfig, InitialConfig, InputTiming, Interpolation, OutputConfig,
-    Overrides, PhaseConfig, PhaseKindConfig, PitchConfig, Reversal, ScenarioConfig, ScenarioKind,
-    ScheduleConfig, SignalConfig, TurningCircleConfig, UntilConfig, WrenchFrame, WrenchPointConfig,
-    ZigzagConfig,
+    ArmsConfig, CommonConfig, FlightConfig, FlightScenarioConfig, HoverConfig, HoverScenarioConfig,
+    InitialConfig, InputTiming, Interpolation, OutputConfig, Overrides, PhaseConfig,
+    PhaseKindConfig, PitchConfig, PitchScenarioConfig, Reversal, ScenarioConfig, ScenarioKind,
+    ScheduleConfig, ScheduleScenarioConfig, SignalConfig, TransitionScenarioConfig,
+    TurningCircleConfig, TurningCircleScenarioConfig, UntilConfig, WrenchFrame, WrenchPointConfig,
+    ZigzagConfig, ZigzagScenarioConfig,
 };
 pub use source::Source;
 pub(crate) use vehicle::positive;

@@ -1,10 +1,28 @@
 //! Scenario files: what to run, on which vehicle, for how long, with which inputs.
+//!
+//! Owns the serde mirror of a scenario file: [`ScenarioConfig`], a tagged enum by `kind` whose
+//! variants hold the keys every kind shares ([`CommonConfig`]) and the kind's own section, and
+//! the [`Overrides`] a caller supplies beside the file. Parsing goes through [`Source`] (file
+//! name and lines in messages); validating it into runnable types is the scenario module's.
+//!
+//! Each kind reads a flat table (`#[serde(deny_unknown_fields)]`: the common keys and its
+//! section at the top level, as the file has them) and moves it into its `*ScenarioConfig`:
+//! serde's `flatten` would share the common keys but cannot be combined with
+//! `deny_unknown_fields`, so an unknown key would go unnoticed.
 
-use super::{ConfigError, Source, positive};
+use super::{ConfigError, MediumRule, Source};
 use crate::integrator::Method;
 use serde::Deserialize;
-use std::collections::BTreeMap;
 use std::path::PathBuf;
+use toml::de::{DeTable, DeValue};
+
+mod sections;
+
+pub use sections::{
+    ArmsConfig, FlightConfig, HoverConfig, InitialConfig, Interpolation, OutputConfig, PhaseConfig,
+    PhaseKindConfig, PitchConfig, Reversal, ScheduleConfig, SignalConfig, TurningCircleConfig,
+    UntilConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
+};
 
 /// The kind of scenario (`kind = "schedule"`); each kind reads its own section.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -28,6 +46,17 @@ pub enum ScenarioKind {
 }
 
 impl ScenarioKind {
+    /// Every kind, in the order of the documentation.
+    pub const ALL: [ScenarioKind; 7] = [
+        ScenarioKind::Schedule,
+        ScenarioKind::Zigzag,
+        ScenarioKind::TurningCircle,
+        ScenarioKind::Pitch,
+        ScenarioKind::Hover,
+        ScenarioKind::Flight,
+        ScenarioKind::Transition,
+    ];
+
     /// The name used in files and in `summary.json`.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -53,401 +82,441 @@ pub enum InputTiming {
     Stage,
 }
 
-/// A whole scenario file. Keys are documented in `docs/scenario.md`.
+/// A whole scenario file, by its `kind`. Keys are documented in `docs/scenario.md`.
+///
+/// Read it with [`ScenarioConfig::parse`]: a plain `toml::from_str` gives the same value, but
+/// its messages for keys inside the kind's table lack their lines, and a section of another
+/// kind reads as an unknown field.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScenarioConfig {
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum ScenarioConfig {
+    /// `kind = "schedule"`.
+    Schedule(ScheduleScenarioConfig),
+    /// `kind = "zigzag"`.
+    Zigzag(ZigzagScenarioConfig),
+    /// `kind = "turning_circle"`.
+    TurningCircle(TurningCircleScenarioConfig),
+    /// `kind = "pitch"`.
+    Pitch(PitchScenarioConfig),
+    /// `kind = "hover"`.
+    Hover(HoverScenarioConfig),
+    /// `kind = "flight"`.
+    Flight(FlightScenarioConfig),
+    /// `kind = "transition"`.
+    Transition(TransitionScenarioConfig),
+}
+
+/// The keys every kind shares (the top level of `docs/scenario.md`).
+#[derive(Debug, Clone)]
+pub struct CommonConfig {
     /// Name used for the output directory and the case (default: the file stem).
     pub name: Option<String>,
     /// Free text.
     pub description: Option<String>,
-    /// Which kind of scenario.
-    pub kind: ScenarioKind,
-    /// Path to the vehicle file, relative to this file (default: the corrected Acutus,
-    /// `data/vehicles/acutus/vehicle.toml` of the crate).
+    /// Path to the vehicle file, relative to this file (default: the caller's
+    /// [`Overrides::default_vehicle`]; the CLI's is the corrected Acutus).
     pub vehicle: Option<String>,
     /// Simulated time, s, > 0.
     pub duration_s: f64,
     /// Time at which the run starts, s (default 0): the clock runs from here for `duration_s`,
     /// and schedules are read in this clock.
-    #[serde(default)]
     pub start_time_s: f64,
     /// Fixed step, s, in (0, duration_s] (default 0.01).
-    #[serde(default = "default_dt")]
     pub dt_s: f64,
     /// Integrator (default `rk4`).
-    #[serde(default)]
     pub integrator: Method,
     /// Input evaluation within a step (default `held`).
-    #[serde(default)]
     pub input_timing: InputTiming,
     /// `[initial]` state (default: at rest at the origin, level, heading north).
-    #[serde(default)]
     pub initial: InitialConfig,
     /// `[output]` options.
-    #[serde(default)]
     pub output: OutputConfig,
-    /// `[schedule]`, for `kind = "schedule"`.
-    pub schedule: Option<ScheduleConfig>,
-    /// `[zigzag]`, for `kind = "zigzag"`.
-    pub zigzag: Option<ZigzagConfig>,
-    /// `[turning_circle]`, for `kind = "turning_circle"`.
-    pub turning_circle: Option<TurningCircleConfig>,
-    /// `[pitch]`, for `kind = "pitch"`.
-    pub pitch: Option<PitchConfig>,
-    /// `[hover]`, for `kind = "hover"`.
-    pub hover: Option<HoverConfig>,
-    /// `[flight]`, for `kind = "flight"`.
-    pub flight: Option<FlightConfig>,
-    /// `[[phase]]`, for `kind = "transition"`.
-    #[serde(default)]
-    pub phase: Vec<PhaseConfig>,
-    /// For `kind = "transition"`: `switch` or `blend`, overriding the vehicle's
-    /// `[transition] medium`.
-    pub medium_rule: Option<crate::config::MediumRule>,
 }
 
-/// The kind of a transition phase.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PhaseKindConfig {
-    /// Water dynamics with thruster and surface schedules.
-    Underwater,
-    /// At the surface while the arms move.
-    Surface,
-    /// Air dynamics with the autopilot.
-    Flight,
-}
-
-/// When a phase ends.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum UntilConfig {
-    /// The upward crossing of z = 0, located inside the step.
-    Surface,
-    /// The downward crossing of z = 0, located inside the step.
-    Water,
-    /// `until_time_s`.
-    Time,
-    /// The end of the arm motion.
-    Arms,
-    /// The end of the run (last phase only).
-    End,
-}
-
-/// Extend or retract.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ArmsConfig {
-    /// Unfold the arms.
-    Extend,
-    /// Fold the arms.
-    Retract,
-}
-
-/// One `[[phase]]` of a transition scenario. Keys belong to one kind each; see
-/// `docs/scenario.md`.
+/// `kind = "schedule"`: the common keys and `[schedule]` (default: no inputs).
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PhaseConfig {
-    /// Name in the event log (default: the kind and the index).
-    pub name: Option<String>,
-    /// `underwater`, `surface` or `flight`.
-    pub kind: PhaseKindConfig,
-    /// When the phase ends (defaults: underwater `surface`, surface `arms`, flight `end`).
-    pub until: Option<UntilConfig>,
-    /// The end time for `until = "time"`, s.
-    pub until_time_s: Option<f64>,
-    /// Underwater: surface deflections, degrees, by surface name or kind.
-    #[serde(default)]
-    pub surface_deg: BTreeMap<String, SignalConfig>,
-    /// Underwater: thruster commands, V, by thruster name or `all`.
-    #[serde(default)]
-    pub thruster_v: BTreeMap<String, SignalConfig>,
-    /// Underwater: thruster commands as fractions of `max_command_v`.
-    #[serde(default)]
-    pub thruster_fraction: BTreeMap<String, SignalConfig>,
-    /// Surface: `extend` or `retract` (default: extend after an underwater phase, else retract).
-    pub arms: Option<ArmsConfig>,
-    /// Surface: `hold` or `float` (default: the vehicle's `[transition] surface`).
-    pub behaviour: Option<crate::config::SurfaceBehaviour>,
-    /// Surface, on leaving: roll and pitch set to 0 (default false).
-    #[serde(default)]
-    pub level_on_exit: bool,
-    /// Surface, on leaving: z set to 0 (default false).
-    #[serde(default)]
-    pub surface_on_exit: bool,
-    /// Flight: altitude setpoint, m, positive up.
-    pub altitude_m: Option<SignalConfig>,
-    /// Flight: roll setpoint, degrees.
-    pub roll_deg: Option<SignalConfig>,
-    /// Flight: pitch setpoint, degrees.
-    pub pitch_deg: Option<SignalConfig>,
-    /// Flight: yaw setpoint, degrees.
-    pub yaw_deg: Option<SignalConfig>,
+#[serde(from = "ScheduleFile")]
+pub struct ScheduleScenarioConfig {
+    /// The keys every kind shares.
+    pub common: CommonConfig,
+    /// `[schedule]`.
+    pub schedule: ScheduleConfig,
 }
 
-/// `[hover]`: hold an altitude (default: the initial one) level, at the initial heading.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HoverConfig {
-    /// Altitude setpoint, m, positive up (altitude = -z).
-    pub altitude_m: Option<f64>,
+/// `kind = "zigzag"`: the common keys and `[zigzag]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(from = "ZigzagFile")]
+pub struct ZigzagScenarioConfig {
+    /// The keys every kind shares.
+    pub common: CommonConfig,
+    /// `[zigzag]`.
+    pub zigzag: ZigzagConfig,
 }
 
-/// `[flight]`: setpoint schedules for the vehicle's autopilot. Absent setpoints hold the initial
-/// altitude, zero roll and pitch, and the initial heading.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FlightConfig {
-    /// Altitude setpoint, m, positive up (altitude = -z).
-    pub altitude_m: Option<SignalConfig>,
-    /// Roll setpoint, degrees.
-    pub roll_deg: Option<SignalConfig>,
-    /// Pitch setpoint, degrees.
-    pub pitch_deg: Option<SignalConfig>,
-    /// Yaw setpoint, degrees.
-    pub yaw_deg: Option<SignalConfig>,
+/// `kind = "turning_circle"`: the common keys and `[turning_circle]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(from = "TurningCircleFile")]
+pub struct TurningCircleScenarioConfig {
+    /// The keys every kind shares.
+    pub common: CommonConfig,
+    /// `[turning_circle]`.
+    pub turning_circle: TurningCircleConfig,
+}
+
+/// `kind = "pitch"`: the common keys and `[pitch]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(from = "PitchFile")]
+pub struct PitchScenarioConfig {
+    /// The keys every kind shares.
+    pub common: CommonConfig,
+    /// `[pitch]`.
+    pub pitch: PitchConfig,
+}
+
+/// `kind = "hover"`: the common keys and `[hover]` (default: hold the initial altitude).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(from = "HoverFile")]
+pub struct HoverScenarioConfig {
+    /// The keys every kind shares.
+    pub common: CommonConfig,
+    /// `[hover]`.
+    pub hover: HoverConfig,
+}
+
+/// `kind = "flight"`: the common keys and `[flight]` (default: hold the initial altitude,
+/// level, at the initial heading).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(from = "FlightFile")]
+pub struct FlightScenarioConfig {
+    /// The keys every kind shares.
+    pub common: CommonConfig,
+    /// `[flight]`.
+    pub flight: FlightConfig,
+}
+
+/// `kind = "transition"`: the common keys, the `[[phase]]` list and `medium_rule`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(from = "TransitionFile")]
+pub struct TransitionScenarioConfig {
+    /// The keys every kind shares.
+    pub common: CommonConfig,
+    /// `[[phase]]`, in order (at least one, checked with the scenario).
+    pub phase: Vec<PhaseConfig>,
+    /// `switch` or `blend`, overriding the vehicle's `[transition] medium`.
+    pub medium_rule: Option<MediumRule>,
 }
 
 fn default_dt() -> f64 {
     0.01
 }
 
-/// `[initial]`: the state at t = 0.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InitialConfig {
-    /// Position of the body origin in NED, m (z is depth).
-    #[serde(default)]
-    pub position_m: [f64; 3],
-    /// ZYX Euler angles [roll, pitch, yaw] in degrees (or give `euler_rad`).
-    pub euler_deg: Option<[f64; 3]>,
-    /// ZYX Euler angles [roll, pitch, yaw] in radians (or give `euler_deg`).
-    pub euler_rad: Option<[f64; 3]>,
-    /// Body linear velocity [u, v, w], m/s.
-    #[serde(default)]
-    pub velocity_m_s: [f64; 3],
-    /// Body angular velocity [p, q, r], rad/s.
-    #[serde(default)]
-    pub angular_velocity_rad_s: [f64; 3],
+/// Declares the flat table one kind reads (the common keys and the kind's own, at the top level,
+/// unknown keys rejected) and its move into the kind's `*ScenarioConfig`.
+macro_rules! flat_file {
+    ($flat:ident => $config:ident { $($(#[$attr:meta])* $key:ident: $ty:ty,)* }) => {
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct $flat {
+            name: Option<String>,
+            description: Option<String>,
+            vehicle: Option<String>,
+            duration_s: f64,
+            #[serde(default)]
+            start_time_s: f64,
+            #[serde(default = "default_dt")]
+            dt_s: f64,
+            #[serde(default)]
+            integrator: Method,
+            #[serde(default)]
+            input_timing: InputTiming,
+            #[serde(default)]
+            initial: InitialConfig,
+            #[serde(default)]
+            output: OutputConfig,
+            $($(#[$attr])* $key: $ty,)*
+        }
+
+        impl From<$flat> for $config {
+            fn from(f: $flat) -> Self {
+                Self {
+                    common: CommonConfig {
+                        name: f.name,
+                        description: f.description,
+                        vehicle: f.vehicle,
+                        duration_s: f.duration_s,
+                        start_time_s: f.start_time_s,
+                        dt_s: f.dt_s,
+                        integrator: f.integrator,
+                        input_timing: f.input_timing,
+                        initial: f.initial,
+                        output: f.output,
+                    },
+                    $($key: f.$key,)*
+                }
+            }
+        }
+    };
 }
 
-/// `[output]`: what the recorder writes.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputConfig {
-    /// Write one row every `decimation` steps (default 1: every step). The first and the
-    /// last sample are always written.
-    #[serde(default = "one")]
-    pub decimation: u64,
-}
+flat_file!(ScheduleFile => ScheduleScenarioConfig {
+    #[serde(default)]
+    schedule: ScheduleConfig,
+});
+flat_file!(ZigzagFile => ZigzagScenarioConfig { zigzag: ZigzagConfig, });
+flat_file!(TurningCircleFile => TurningCircleScenarioConfig {
+    turning_circle: TurningCircleConfig,
+});
+flat_file!(PitchFile => PitchScenarioConfig { pitch: PitchConfig, });
+flat_file!(HoverFile => HoverScenarioConfig {
+    #[serde(default)]
+    hover: HoverConfig,
+});
+flat_file!(FlightFile => FlightScenarioConfig {
+    #[serde(default)]
+    flight: FlightConfig,
+});
+flat_file!(TransitionFile => TransitionScenarioConfig {
+    phase: Vec<PhaseConfig>,
+    medium_rule: Option<MediumRule>,
+});
 
-fn one() -> u64 {
-    1
-}
+impl ScenarioConfig {
+    /// Parses a scenario file. Unknown keys, wrong types and missing keys are the TOML parser's
+    /// messages with their line and column; a section of another kind (or a missing one that the
+    /// kind requires) names the section and both kinds; a non-finite number names its key.
+    pub fn parse(src: &Source) -> Result<Self, ConfigError> {
+        src.parse::<ScenarioConfig>()
+            .map_err(|tagged| locate_error(src).unwrap_or(tagged))
+    }
 
-impl Default for OutputConfig {
-    fn default() -> Self {
-        Self { decimation: 1 }
+    /// The file's kind.
+    pub fn kind(&self) -> ScenarioKind {
+        match self {
+            ScenarioConfig::Schedule(_) => ScenarioKind::Schedule,
+            ScenarioConfig::Zigzag(_) => ScenarioKind::Zigzag,
+            ScenarioConfig::TurningCircle(_) => ScenarioKind::TurningCircle,
+            ScenarioConfig::Pitch(_) => ScenarioKind::Pitch,
+            ScenarioConfig::Hover(_) => ScenarioKind::Hover,
+            ScenarioConfig::Flight(_) => ScenarioKind::Flight,
+            ScenarioConfig::Transition(_) => ScenarioKind::Transition,
+        }
+    }
+
+    /// The keys every kind shares.
+    pub fn common(&self) -> &CommonConfig {
+        match self {
+            ScenarioConfig::Schedule(c) => &c.common,
+            ScenarioConfig::Zigzag(c) => &c.common,
+            ScenarioConfig::TurningCircle(c) => &c.common,
+            ScenarioConfig::Pitch(c) => &c.common,
+            ScenarioConfig::Hover(c) => &c.common,
+            ScenarioConfig::Flight(c) => &c.common,
+            ScenarioConfig::Transition(c) => &c.common,
+        }
     }
 }
 
-/// Frame in which a scheduled wrench is given.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum WrenchFrame {
-    /// Body frame {b} (FRD), about the body origin: moves with the vehicle.
-    #[default]
-    Body,
-    /// World frame {n} (NED): fixed in space, force at the body origin, moment about it.
-    Ned,
-}
-
-/// `[schedule]`: open-loop inputs.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScheduleConfig {
-    /// Frame of the wrench points (default `body`).
-    #[serde(default)]
-    pub wrench_frame: WrenchFrame,
-    /// Breakpoints of a piecewise-linear external wrench, held constant before the first and
-    /// after the last; one point gives a constant wrench; none, no wrench.
-    #[serde(default)]
-    pub wrench: Vec<WrenchPointConfig>,
-    /// Control-surface deflections, degrees, keyed by surface name or kind (`rudder`, `flap`:
-    /// every surface of that kind).
-    #[serde(default)]
-    pub surface_deg: BTreeMap<String, SignalConfig>,
-    /// Thruster commands, V, keyed by thruster name (or `all`).
-    #[serde(default)]
-    pub thruster_v: BTreeMap<String, SignalConfig>,
-    /// Thruster commands as a fraction of each thruster's `max_command_v`, keyed by name (or
-    /// `all`).
-    #[serde(default)]
-    pub thruster_fraction: BTreeMap<String, SignalConfig>,
-}
-
-/// Interpolation between signal breakpoints.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Interpolation {
-    /// Linear ramps between breakpoints.
-    #[default]
-    Linear,
-    /// Each value holds from its time until the next breakpoint.
-    Step,
-}
-
-/// A scalar input signal: `value = c` (constant) or `points = [[t_s, value], ...]` with an
-/// `interpolation` (default `linear`; held before the first and after the last point).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SignalConfig {
-    /// A constant value.
-    pub value: Option<f64>,
-    /// Breakpoints `[t_s, value]`, times >= 0 and strictly increasing.
-    pub points: Option<Vec<[f64; 2]>>,
-    /// `linear` (default) or `step`.
-    #[serde(default)]
-    pub interpolation: Interpolation,
-}
-
-/// How a zigzag reversal is timed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Reversal {
-    /// At the end of the step in which the heading passed the switch value (as a fixed-step
-    /// simulation without zero-crossing detection does).
-    #[default]
-    Step,
-    /// At the crossing located inside the step (bisection to 1e-10 s), independent of dt.
-    Interpolated,
-}
-
-/// `[zigzag]`: rudder ±δ, reversed when the heading passes ±ψ_s.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ZigzagConfig {
-    /// Rudder amplitude δ, degrees, > 0. The rudder starts at +δ.
-    pub rudder_deg: f64,
-    /// Heading change ψ_s at which the rudder reverses, degrees, > 0.
-    pub heading_switch_deg: f64,
-    /// Constant thruster command, V (or give `thruster_fraction`).
-    pub thruster_v: Option<f64>,
-    /// Constant thruster command as a fraction of `max_command_v` (the paper's 75 % is 0.75).
-    pub thruster_fraction: Option<f64>,
-    /// `step` (default) or `interpolated`.
-    #[serde(default)]
-    pub reversal: Reversal,
-    /// Window [t0, t1] for the mean pitch and surge, s (default: from 20 s after the start to
-    /// the end, or the whole run when it is 20 s or shorter).
-    pub metrics_window_s: Option<[f64; 2]>,
-    /// Surfaces driven: a name or kind (default `rudder`).
-    pub surface: Option<String>,
-}
-
-/// `[turning_circle]`: constant rudder, one case per angle.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TurningCircleConfig {
-    /// Rudder angles, degrees; each is a case.
-    pub rudder_deg: Vec<f64>,
-    /// Constant thruster command, V (or give `thruster_fraction`).
-    pub thruster_v: Option<f64>,
-    /// Constant thruster command as a fraction of `max_command_v`.
-    pub thruster_fraction: Option<f64>,
-    /// Surfaces driven: a name or kind (default `rudder`).
-    pub surface: Option<String>,
-}
-
-/// `[pitch]`: flap schedule at constant thrust (paper Fig. 7).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PitchConfig {
-    /// Flap deflection, degrees.
-    pub flap_deg: SignalConfig,
-    /// Constant thruster command, V (or give `thruster_fraction`).
-    pub thruster_v: Option<f64>,
-    /// Constant thruster command as a fraction of `max_command_v`.
-    pub thruster_fraction: Option<f64>,
-    /// Surfaces driven: a name or kind (default `flap`).
-    pub surface: Option<String>,
-}
-
-/// One breakpoint of the external wrench.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WrenchPointConfig {
-    /// Time, s, >= 0, strictly increasing along the list.
-    pub t_s: f64,
-    /// Force [X, Y, Z], N.
-    #[serde(default)]
-    pub force_n: [f64; 3],
-    /// Moment [K, M, N], N·m.
-    #[serde(default)]
-    pub moment_n_m: [f64; 3],
-}
-
-/// Command-line overrides applied to a scenario before validation.
+/// What a caller supplies beside a scenario file, applied before validation: the CLI's
+/// `--vehicle` and `--dt`, and the vehicle of a scenario that names none.
 #[derive(Debug, Clone, Default)]
 pub struct Overrides {
     /// Use this vehicle file instead of the scenario's.
     pub vehicle: Option<PathBuf>,
     /// Use this step instead of the scenario's, s.
     pub dt_s: Option<f64>,
+    /// The vehicle file of a scenario without a `vehicle` key (the CLI passes the corrected
+    /// Acutus of the crate's data). Without it, such a scenario is an error.
+    pub default_vehicle: Option<PathBuf>,
 }
 
-impl ScenarioConfig {
-    /// Checks the scalar constraints shared by every kind.
-    pub(crate) fn check_common(&self, src: &Source) -> Result<(), ConfigError> {
-        positive(src, "duration_s", self.duration_s)?;
-        positive(src, "dt_s", self.dt_s)?;
-        if self.dt_s > self.duration_s {
+/// Top-level keys that belong to one kind, and whether that kind requires them.
+const KIND_KEYS: [(&str, ScenarioKind, bool); 8] = [
+    ("schedule", ScenarioKind::Schedule, false),
+    ("zigzag", ScenarioKind::Zigzag, true),
+    ("turning_circle", ScenarioKind::TurningCircle, true),
+    ("pitch", ScenarioKind::Pitch, true),
+    ("hover", ScenarioKind::Hover, false),
+    ("flight", ScenarioKind::Flight, false),
+    ("phase", ScenarioKind::Transition, true),
+    ("medium_rule", ScenarioKind::Transition, false),
+];
+
+/// The located message for a file the tagged parse rejected, when the file is TOML with a known
+/// `kind` (else the tagged message, which then already has its line, stands). serde reads an
+/// internally tagged enum through a buffer that drops the TOML spans, so the kind's own table is
+/// read again, straight from the spanned document without its `kind`, for the same error with
+/// its line and column. A section of another kind, or a missing required one, is named first.
+fn locate_error(src: &Source) -> Option<ConfigError> {
+    let mut root = DeTable::parse(src.text()).ok()?;
+    let kind = root.get_ref().get("kind")?.get_ref().as_str()?;
+    let kind = ScenarioKind::ALL.into_iter().find(|k| k.as_str() == kind)?;
+    if let Err(e) = check_kind_keys(src, root.get_ref(), kind) {
+        return Some(e);
+    }
+    root.get_mut().remove("kind");
+    let de = toml::de::Deserializer::from(root);
+    let read = match kind {
+        ScenarioKind::Schedule => ScheduleScenarioConfig::deserialize(de).map(drop),
+        ScenarioKind::Zigzag => ZigzagScenarioConfig::deserialize(de).map(drop),
+        ScenarioKind::TurningCircle => TurningCircleScenarioConfig::deserialize(de).map(drop),
+        ScenarioKind::Pitch => PitchScenarioConfig::deserialize(de).map(drop),
+        ScenarioKind::Hover => HoverScenarioConfig::deserialize(de).map(drop),
+        ScenarioKind::Flight => FlightScenarioConfig::deserialize(de).map(drop),
+        ScenarioKind::Transition => TransitionScenarioConfig::deserialize(de).map(drop),
+    };
+    let mut e = read.err()?;
+    e.set_input(Some(src.text()));
+    Some(ConfigError::Parse {
+        path: src.path().to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })
+}
+
+/// The sections of other kinds are absent, and the kind's required section is present (an empty
+/// `phase` list counts as absent).
+fn check_kind_keys(
+    src: &Source,
+    root: &DeTable<'_>,
+    kind: ScenarioKind,
+) -> Result<(), ConfigError> {
+    for (key, owner, required) in KIND_KEYS {
+        let there = root.get(key).is_some_and(|v| match v.get_ref() {
+            DeValue::Array(a) => !a.is_empty(),
+            _ => true,
+        });
+        if there && owner != kind {
+            let what = if key == "medium_rule" {
+                "a medium_rule key".to_string()
+            } else {
+                format!("a [{key}] section")
+            };
             return Err(src.invalid(
-                "dt_s",
-                format!("<= duration_s ({} s)", self.duration_s),
-                self.dt_s,
-            ));
-        }
-        let steps = (self.duration_s / self.dt_s).ceil();
-        // 2^53 steps would lose the integer step count in f64 time; 1e12 is beyond any run.
-        if steps > 1e12 {
-            return Err(src.invalid(
-                "dt_s",
-                "such that duration_s / dt_s <= 1e12 steps",
-                self.dt_s,
-            ));
-        }
-        // Step times t_k = t0 + k·h are doubles: far from zero their spacing grows until steps
-        // are uneven, or t_{k+1} = t_k and the clock stops. Within 0.1 % of h is kept (any
-        // Unix timestamp at dt >= 1 ms passes).
-        let resolution = (self.start_time_s.abs() + self.duration_s) * f64::EPSILON;
-        if resolution > 1e-3 * self.dt_s {
-            return Err(src.invalid(
-                "start_time_s",
+                key,
                 format!(
-                    "such that the clock resolves dt_s to 0.1 %: (|start_time_s| + duration_s) \
-                     x 2^-52 = {resolution:.3e} s <= 0.001 x dt_s = {:.3e} s",
-                    1e-3 * self.dt_s
+                    "absent for kind = \"{}\" (it belongs to kind = \"{}\")",
+                    kind.as_str(),
+                    owner.as_str()
                 ),
-                if self.start_time_s.abs() < 1e16 {
-                    self.start_time_s.to_string()
-                } else {
-                    format!("{:e}", self.start_time_s)
-                },
+                what,
             ));
         }
-        if self.output.decimation == 0 {
-            return Err(src.invalid("output.decimation", ">= 1", 0));
+        if !there && owner == kind && required {
+            return Err(missing_section(src, key, kind));
         }
-        if self.initial.euler_deg.is_some() && self.initial.euler_rad.is_some() {
-            return Err(src.invalid(
-                "initial.euler_rad",
-                "given alone (initial.euler_deg is also given; keep one)",
-                format!("{:?}", self.initial.euler_rad.unwrap_or_default()),
-            ));
+    }
+    Ok(())
+}
+
+/// The error for a kind's required section that is absent.
+pub(crate) fn missing_section(src: &Source, key: &str, kind: ScenarioKind) -> ConfigError {
+    src.invalid(
+        key,
+        format!("present for kind = \"{}\"", kind.as_str()),
+        "missing",
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn src(text: &str) -> Source {
+        Source::from_text(Path::new("s.toml"), text.to_string())
+    }
+
+    fn error(text: &str) -> String {
+        ScenarioConfig::parse(&src(text)).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn every_shipped_scenario_parses_as_its_kind() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenarios");
+        let mut n = 0;
+        for dir in [root.clone(), root.join("icinco2019")] {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_none_or(|e| e != "toml") {
+                    continue;
+                }
+                let s = Source::load(&path).unwrap();
+                let cfg = ScenarioConfig::parse(&s).unwrap();
+                let table: toml::Table = toml::from_str(s.text()).unwrap();
+                assert_eq!(
+                    Some(cfg.kind().as_str()),
+                    table["kind"].as_str(),
+                    "{}",
+                    path.display()
+                );
+                assert_eq!(
+                    Some(cfg.common().duration_s),
+                    table["duration_s"].as_float(),
+                    "{}",
+                    path.display()
+                );
+                n += 1;
+            }
         }
-        Ok(())
+        assert!(n >= 17, "{n} shipped scenarios");
+    }
+
+    #[test]
+    fn a_bad_key_inside_the_kinds_table_is_located() {
+        // The tagged parse alone would say only "invalid type: ...", without the line.
+        let e = error(
+            "kind = \"zigzag\"\nduration_s = 1.0\n[zigzag]\nrudder_deg = \"x\"\n\
+             heading_switch_deg = 1.0\nthruster_v = 1.0\n",
+        );
+        assert!(e.contains("TOML parse error at line 4, column 14"), "{e}");
+        assert!(
+            e.contains("invalid type: string \"x\", expected f64"),
+            "{e}"
+        );
+        let e = error("kind = \"hover\"\nduration_s = 1.0\n[hover]\naltitude = 2.0\n");
+        assert!(e.contains("line 4, column 1"), "{e}");
+        assert!(e.contains("unknown field `altitude`"), "{e}");
+        let e = error("kind = \"flight\"\n[flight]\n");
+        assert!(e.contains("missing field `duration_s`"), "{e}");
+    }
+
+    #[test]
+    fn keys_of_another_kind_name_both_kinds() {
+        let e = error(
+            "kind = \"schedule\"\nduration_s = 1.0\n[zigzag]\nrudder_deg = 1.0\n\
+             heading_switch_deg = 1.0\n",
+        );
+        assert_eq!(
+            e,
+            "s.toml:3: zigzag must be absent for kind = \"schedule\" (it belongs to kind = \
+             \"zigzag\"), got a [zigzag] section"
+        );
+        let e = error("kind = \"hover\"\nduration_s = 1.0\nmedium_rule = \"switch\"\n");
+        assert_eq!(
+            e,
+            "s.toml:3: medium_rule must be absent for kind = \"hover\" (it belongs to kind = \
+             \"transition\"), got a medium_rule key"
+        );
+        let e = error("kind = \"turning_circle\"\nduration_s = 1.0\n");
+        assert_eq!(
+            e,
+            "s.toml: turning_circle must be present for kind = \"turning_circle\", got missing"
+        );
+    }
+
+    #[test]
+    fn defaults_are_those_of_the_docs() {
+        let cfg = ScenarioConfig::parse(&src("kind = \"schedule\"\nduration_s = 2.0\n")).unwrap();
+        let c = cfg.common();
+        assert_eq!((c.dt_s, c.start_time_s), (0.01, 0.0));
+        assert_eq!(c.integrator, Method::Rk4);
+        assert_eq!(c.input_timing, InputTiming::Held);
+        assert_eq!(c.output.decimation, 1);
+        let ScenarioConfig::Schedule(s) = &cfg else {
+            panic!("a schedule: {cfg:?}")
+        };
+        assert!(s.schedule.wrench.is_empty() && s.schedule.thruster_v.is_empty());
+        let cfg = ScenarioConfig::parse(&src("kind = \"hover\"\nduration_s = 2.0\n")).unwrap();
+        assert!(matches!(&cfg, ScenarioConfig::Hover(h) if h.hover.altitude_m.is_none()));
     }
 }

@@ -2,7 +2,8 @@
 //! air, with step-response metrics per loop.
 
 use super::response::{LoopResponse, loop_metrics};
-use super::runner::{Driver, Flow, RunSettings};
+use super::runner::{Driver, Flow};
+use super::settings::RunSettings;
 use super::signal::Signal;
 use crate::actuators::Rotor;
 use crate::control::{Autopilot, AutopilotMemory, Setpoints, measure};

@@ -1,5 +1,11 @@
 //! Scenarios: validated runtime descriptions of what to run, the runner (event loop), the
 //! manoeuvres and their metrics.
+//!
+//! Owns [`Scenario`] (a validated scenario file: settings, vehicle, initial state, cases; built
+//! only by validating, in `build`, one function per kind), [`RunSettings`], the drivers of each
+//! kind and the runner that steps them. Reads the parsed files of `crate::config`, steps the
+//! `crate::vehicle` and writes through `crate::output`; default paths are the caller's (the CLI
+//! passes them in [`Overrides`]).
 
 mod build;
 mod flight;
@@ -8,6 +14,7 @@ mod metrics;
 mod response;
 mod runner;
 mod schedule;
+mod settings;
 mod signal;
 mod transition;
 
@@ -16,30 +23,47 @@ pub use manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
 pub use metrics::{TURN_WINDOW_CAPACITY, TrackMetrics, TurnSample, TurnTrack, fit_circle};
 pub use response::{LoopResponse, loop_metrics};
 pub use runner::{
-    Driver, EVENT_TOLERANCE_S, Flow, NoObserver, Observer, RunError, RunOutcome, RunSettings,
-    Sample, SimError, StopReason, simulate,
+    Driver, EVENT_TOLERANCE_S, Flow, NoObserver, Observer, RunError, RunOutcome, Sample, SimError,
+    StopReason, simulate,
 };
 pub use schedule::{ActuatorSchedule, PiecewiseLinear, Schedule};
+pub use settings::{RunSettings, SettingsError};
 pub use signal::{Breakpoints, Signal};
 pub use transition::{ArmMotion, Arms, Phase, PhaseKind, Transition, Until};
 
 use crate::Error;
 use crate::config::{ConfigError, Overrides, ScenarioKind, Source};
+use crate::integrator::Method;
 use crate::output::{CsvRecorder, OutputError, write_json};
 use crate::vehicle::{State, StateVector, Vehicle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
-/// One case of a scenario: its name, parameters (for the summary) and driver.
+/// One case of a scenario: its name, parameters (for the summary) and driver. Built by the
+/// scenario's validation.
 #[derive(Debug, Clone)]
 pub struct Case {
+    name: String,
+    parameters: Value,
+    plan: Plan,
+}
+
+impl Case {
     /// Case name (CSV file stem).
-    pub name: String,
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
     /// Parameters that distinguish the case, for `summary.json`.
-    pub parameters: Value,
+    pub fn parameters(&self) -> &Value {
+        &self.parameters
+    }
+
     /// What drives it.
-    pub plan: Plan,
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
 }
 
 /// What a case does, by kind.
@@ -58,23 +82,18 @@ pub enum Plan {
     Transition(Box<Transition>),
 }
 
-/// A validated scenario, ready to run.
+/// A validated scenario, ready to run: built only by validating a file
+/// ([`Scenario::load`], [`Scenario::from_source`], [`Scenario::from_source_with_vehicle`]), and
+/// changed afterwards only in ways no check depends on.
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    /// Name (output directory).
-    pub name: String,
-    /// Kind.
-    pub kind: ScenarioKind,
-    /// The vehicle file used.
-    pub vehicle_path: PathBuf,
-    /// The vehicle.
-    pub vehicle: Vehicle,
-    /// Step, method, duration, input timing, decimation.
-    pub settings: RunSettings,
-    /// State at t = 0.
-    pub initial: State,
-    /// The cases (one, or one per sweep value), in input order.
-    pub cases: Vec<Case>,
+    name: String,
+    kind: ScenarioKind,
+    vehicle_path: PathBuf,
+    vehicle: Vehicle,
+    settings: RunSettings,
+    initial: State,
+    cases: Vec<Case>,
 }
 
 /// What one case produced.
@@ -90,6 +109,7 @@ pub struct CaseResult {
 
 impl Scenario {
     /// Reads a scenario file and its vehicle, applies the overrides and validates everything.
+    /// A file without a `vehicle` key flies `overrides.default_vehicle` (an error without one).
     pub fn load(path: &Path, overrides: &Overrides) -> Result<Self, ConfigError> {
         build::load(path, overrides)
     }
@@ -115,7 +135,7 @@ impl Scenario {
     ///     &Source::from_text(&path, text.to_string()),
     ///     &Overrides::default(),
     /// )?;
-    /// assert_eq!(scenario.name, "in-memory");
+    /// assert_eq!(scenario.name(), "in-memory");
     /// assert_eq!(scenario.total_steps(), 100);
     ///
     /// let bad = text.replace("dt_s = 0.01", "dt_s = -1");
@@ -125,7 +145,73 @@ impl Scenario {
     /// # Ok::<(), acutus::config::ConfigError>(())
     /// ```
     pub fn from_source(src: &Source, overrides: &Overrides) -> Result<Self, ConfigError> {
-        build::from_source(src, overrides)
+        build::from_source(src, overrides, None)
+    }
+
+    /// [`Scenario::from_source`] on a vehicle already built (a variant assembled in code): the
+    /// scenario is validated against `vehicle` instead of the vehicle file, which is neither
+    /// read nor checked; [`Scenario::vehicle_path`] still names the file the scenario (or
+    /// `overrides`) gives, which `vehicle` stands for.
+    pub fn from_source_with_vehicle(
+        src: &Source,
+        overrides: &Overrides,
+        vehicle: Vehicle,
+    ) -> Result<Self, ConfigError> {
+        build::from_source(src, overrides, Some(vehicle))
+    }
+
+    /// Name (output directory, and the stem of single-case CSVs).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Kind.
+    pub fn kind(&self) -> ScenarioKind {
+        self.kind
+    }
+
+    /// The vehicle file used.
+    pub fn vehicle_path(&self) -> &Path {
+        &self.vehicle_path
+    }
+
+    /// The vehicle.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// Step, method, duration, start time, input timing, decimation.
+    pub fn settings(&self) -> &RunSettings {
+        &self.settings
+    }
+
+    /// State at the start time.
+    pub fn initial(&self) -> &State {
+        &self.initial
+    }
+
+    /// The cases (one, or one per sweep value), in input order.
+    pub fn cases(&self) -> &[Case] {
+        &self.cases
+    }
+
+    /// Keeps the cases for which `keep` is true, in order (the others are not run). Any subset
+    /// of the validated cases is valid.
+    pub fn retain_cases(&mut self, keep: impl FnMut(&Case) -> bool) {
+        self.cases.retain(keep);
+    }
+
+    /// The scenario integrated with `method` instead (no check depends on the method).
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.settings = self.settings.with_method(method);
+        self
+    }
+
+    /// The scenario recording every `decimation`-th step instead (≥ 1; no other check depends
+    /// on it).
+    pub fn with_decimation(mut self, decimation: u64) -> Result<Self, SettingsError> {
+        self.settings = self.settings.with_decimation(decimation)?;
+        Ok(self)
     }
 
     /// Runs every case without writing files, in parallel, results in input order.
@@ -177,10 +263,10 @@ impl Scenario {
             "scenario": self.name,
             "kind": self.kind.as_str(),
             "vehicle": self.vehicle_path.display().to_string(),
-            "integrator": self.settings.method.to_string(),
-            "dt_s": self.settings.dt_s,
-            "duration_s": self.settings.duration_s,
-            "input_timing": match self.settings.input_timing {
+            "integrator": self.settings.method().to_string(),
+            "dt_s": self.settings.dt_s(),
+            "duration_s": self.settings.duration_s(),
+            "input_timing": match self.settings.input_timing() {
                 crate::config::InputTiming::Held => "held",
                 crate::config::InputTiming::Stage => "stage",
             },

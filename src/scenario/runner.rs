@@ -1,48 +1,11 @@
 //! The fixed-step driver loop: advances the integrator, runs the discrete logic between steps,
 //! checks for divergence and hands samples to observers.
 
+use super::settings::RunSettings;
 use crate::config::InputTiming;
-use crate::integrator::{ButcherTableau, Method};
+use crate::integrator::ButcherTableau;
 use crate::output::OutputError;
 use crate::vehicle::{Inputs, State, StateVector, Stepper, Vehicle};
-
-/// Settings of one run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunSettings {
-    /// Integration method.
-    pub method: Method,
-    /// Fixed step h, s.
-    pub dt_s: f64,
-    /// End time, s.
-    pub duration_s: f64,
-    /// Whether inputs are held over a step or evaluated at stage times.
-    pub input_timing: InputTiming,
-    /// Record every n-th step (the first and last samples always).
-    pub decimation: u64,
-    /// Time at which the run starts, s (the clock runs from t0 to t0 + duration).
-    pub t0_s: f64,
-}
-
-impl RunSettings {
-    /// Number of steps: the last step is shortened so the run ends exactly at `duration_s`.
-    /// A remainder below 1e-9 of a step is treated as rounding in `duration_s / dt_s`.
-    pub fn steps(&self) -> u64 {
-        let n = self.duration_s / self.dt_s;
-        let r = n.round();
-        if (n - r).abs() < 1e-9 * n.max(1.0) {
-            r as u64
-        } else {
-            n.ceil() as u64
-        }
-    }
-
-    /// Time at the start of step k: t_k = t0 + k·h (not accumulated, so no drift), capped at
-    /// the end.
-    #[inline]
-    pub fn time(&self, k: u64) -> f64 {
-        self.t0_s + (k as f64 * self.dt_s).min(self.duration_s)
-    }
-}
 
 /// What the discrete logic asks for after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -305,8 +268,8 @@ pub fn simulate<D: Driver, O: Observer>(
     driver: &mut D,
     observer: &mut O,
 ) -> Result<RunOutcome, RunError> {
-    let tableau = settings.method.tableau();
-    let timing = settings.input_timing;
+    let tableau = settings.method().tableau();
+    let timing = settings.input_timing();
     let n = settings.steps();
     let mut stepper = Stepper::new(vehicle);
     let mut extras = vec![0.0; driver.extra_columns().len()];
@@ -397,7 +360,7 @@ pub fn simulate<D: Driver, O: Observer>(
         observe(
             t_now,
             &x,
-            last || (k + 1) % settings.decimation == 0,
+            last || (k + 1) % settings.decimation() == 0,
             driver,
             observer,
         )?;
@@ -416,32 +379,4 @@ pub fn simulate<D: Driver, O: Observer>(
         state: x,
         steps: n,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn settings(duration_s: f64, dt_s: f64) -> RunSettings {
-        RunSettings {
-            method: Method::Rk4,
-            dt_s,
-            duration_s,
-            input_timing: InputTiming::Held,
-            decimation: 1,
-            t0_s: 0.0,
-        }
-    }
-
-    #[test]
-    fn step_count_and_times() {
-        let s = settings(1.0, 0.1);
-        assert_eq!(s.steps(), 10);
-        assert_eq!(s.time(10), 1.0);
-        let s = settings(1.05, 0.1);
-        assert_eq!(s.steps(), 11);
-        assert_eq!(s.time(11), 1.05);
-        assert_eq!(settings(100.0, 0.01).steps(), 10_000);
-        assert_eq!(settings(45.36, 0.01).steps(), 4536);
-    }
 }

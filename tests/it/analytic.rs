@@ -2,7 +2,7 @@
 //! integrator, compared with their closed-form solutions. A wrong sign, a missing term or a
 //! wrong mass-matrix entry shows up as a wrong number here.
 
-use acutus::config::{InputTiming, WrenchFrame, load_vehicle};
+use acutus::config::{WrenchFrame, load_vehicle};
 use acutus::fixtures;
 use acutus::hydro::Restoring;
 use acutus::integrator::Method;
@@ -293,14 +293,10 @@ fn constant_body_force_schedule_reaches_f_over_x_u() {
     let tau = (m + x_udot) / x_u;
     let force = PiecewiseLinear::new(vec![0.0], vec![Vector6::new(f, 0.0, 0.0, 0.0, 0.0, 0.0)]);
     let mut driver = Schedule::new(WrenchFrame::Body, Some(force));
-    let settings = RunSettings {
-        method: Method::Rk4,
-        dt_s: 0.01,
-        duration_s: 40.0,
-        input_timing: InputTiming::Held,
-        decimation: 10,
-        t0_s: 0.0,
-    };
+    let settings = RunSettings::default()
+        .with_duration_s(40.0)
+        .and_then(|s| s.with_decimation(10))
+        .expect("valid settings");
     let mut obs = CompareSurge {
         exact: |t: f64| f / x_u * (1.0 - (-t / tau).exp()),
         max_abs_err: 0.0,

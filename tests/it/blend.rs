@@ -102,14 +102,7 @@ impl Driver for Floating {
 #[test]
 fn a_floating_vehicle_settles_where_buoyancy_equals_weight_with_a_slight_pitch() {
     let v = corrected();
-    let settings = RunSettings {
-        method: acutus::integrator::Method::Rk4,
-        dt_s: 0.005,
-        duration_s: 120.0,
-        input_timing: acutus::config::InputTiming::Held,
-        decimation: 1,
-        t0_s: 0.0,
-    };
+    let settings = RunSettings::new(0.005, 120.0).expect("valid settings");
     let x0 = State::at_rest(Vector3::new(0.0, 0.0, 0.2), EulerZyx::default()).to_vector();
     let out = simulate(&v, &settings, &x0, &mut Floating, &mut NoObserver).unwrap();
     let s = State::from_vector(&out.state);

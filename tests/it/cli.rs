@@ -353,10 +353,10 @@ fn missing_scenario_and_bad_arguments_are_exit_2() {
 fn divergence_times(scenario: &Path, vehicle: Option<&Path>) -> (f64, f64) {
     let overrides = Overrides {
         vehicle: vehicle.map(Path::to_path_buf),
-        dt_s: None,
+        ..Overrides::default()
     };
     let sc = Scenario::load(scenario, &overrides).unwrap();
-    match sc.run_case(&sc.cases[0], None) {
+    match sc.run_case(&sc.cases()[0], None) {
         Err(acutus::Error::Sim(SimError::Diverged { t_s, last_t_s, .. })) => (last_t_s, t_s),
         other => panic!("expected divergence, got {other:?}"),
     }

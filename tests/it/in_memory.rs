@@ -48,17 +48,17 @@ fn scenarios_from_text_match_scenarios_from_files() {
         let from_text = Scenario::from_source(&text_of(path), &none);
         match (from_file, from_text) {
             (Ok(a), Ok(b)) => {
-                assert_eq!(a.name, b.name, "{}", path.display());
-                assert_eq!(a.vehicle_path, b.vehicle_path, "{}", path.display());
+                assert_eq!(a.name(), b.name(), "{}", path.display());
+                assert_eq!(a.vehicle_path(), b.vehicle_path(), "{}", path.display());
                 assert_eq!(a.total_steps(), b.total_steps(), "{}", path.display());
-                assert_eq!(a.cases.len(), b.cases.len(), "{}", path.display());
+                assert_eq!(a.cases().len(), b.cases().len(), "{}", path.display());
             }
             (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{}", path.display()),
             (a, b) => panic!(
                 "{}: the file gave {:?}, the text {:?}",
                 path.display(),
-                a.map(|s| s.name),
-                b.map(|s| s.name)
+                a.map(|s| s.name().to_string()),
+                b.map(|s| s.name().to_string())
             ),
         }
     }
@@ -77,6 +77,52 @@ fn overrides_apply_to_scenarios_from_text() {
         .to_string();
     assert_eq!(a, b);
     assert!(a.contains("--dt"), "{a}");
+}
+
+#[test]
+fn the_default_vehicle_is_the_callers() {
+    let path = root().join("data/scenarios/no-vehicle.toml");
+    let text = "kind = \"schedule\"\nduration_s = 0.5\n";
+    let e = Scenario::from_source(
+        &Source::from_text(&path, text.into()),
+        &Overrides::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.ends_with(
+            "no-vehicle.toml: vehicle must be the path of a vehicle file, relative to the \
+             scenario file (no default vehicle was supplied), got none"
+        ),
+        "{e}"
+    );
+    let cylinder = root().join("data/vehicles/cylinder/vehicle.toml");
+    let with_default = Overrides {
+        default_vehicle: Some(cylinder.clone()),
+        ..Overrides::default()
+    };
+    let sc = Scenario::from_source(&Source::from_text(&path, text.into()), &with_default).unwrap();
+    assert_eq!(sc.vehicle_path(), cylinder);
+    assert_eq!(sc.vehicle().name(), "cylinder");
+    // A scenario that names its vehicle uses it, whatever the default.
+    let named = "kind = \"schedule\"\nvehicle = \"../vehicles/acutus/vehicle.toml\"\n\
+                 duration_s = 0.5\n";
+    let sc = Scenario::from_source(&Source::from_text(&path, named.into()), &with_default).unwrap();
+    assert_eq!(sc.vehicle().name(), "acutus");
+}
+
+#[test]
+fn a_scenario_validates_against_a_vehicle_given_in_memory() {
+    let path = root().join("data/scenarios/icinco2019/zigzag.toml");
+    let vehicle = load_vehicle(&root().join("data/vehicles/acutus/vehicle.toml")).unwrap();
+    let sc = Scenario::from_source_with_vehicle(&text_of(&path), &Overrides::default(), vehicle)
+        .unwrap();
+    assert_eq!(sc.vehicle().name(), "acutus");
+    // The path is the file the scenario names, which the given vehicle stands for.
+    assert_eq!(
+        sc.vehicle_path(),
+        root().join("data/vehicles/acutus-icinco2019/vehicle.toml")
+    );
 }
 
 #[test]

@@ -169,14 +169,10 @@ impl Observer for Last {
 }
 
 fn settings(method: Method, timing: InputTiming, dt_s: f64, duration_s: f64) -> RunSettings {
-    RunSettings {
-        method,
-        dt_s,
-        duration_s,
-        input_timing: timing,
-        decimation: 1,
-        t0_s: 0.0,
-    }
+    RunSettings::new(dt_s, duration_s)
+        .expect("valid settings")
+        .with_method(method)
+        .with_input_timing(timing)
 }
 
 fn ramp_schedule(slope_n_s: f64) -> Schedule {

@@ -194,7 +194,7 @@ fn parse_both(path: &Path, text: &str) {
     if let Ok(v) = src.parse::<VehicleConfig>() {
         let _ = v.build(&src);
     }
-    let _ = src.parse::<ScenarioConfig>();
+    let _ = ScenarioConfig::parse(&src);
 }
 
 proptest! {

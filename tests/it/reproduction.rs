@@ -27,11 +27,7 @@ fn first(c: &CaseResult, key: &str) -> f64 {
 
 #[test]
 fn integrator_choice_moves_the_paper_figures_little() {
-    let rk4 = |rel: &str| {
-        run_with(rel, &Overrides::default(), |s| {
-            s.settings.method = Method::Rk4;
-        })
-    };
+    let rk4 = |rel: &str| run_with(rel, &Overrides::default(), |s| s.with_method(Method::Rk4));
     let tc = (
         run("scenarios/icinco2019/turning-circle.toml"),
         rk4("scenarios/icinco2019/turning-circle.toml"),

@@ -13,16 +13,15 @@ fn data(rel: &str) -> PathBuf {
 }
 
 pub(crate) fn run(rel: &str) -> Vec<CaseResult> {
-    run_with(rel, &Overrides::default(), |_| {})
+    run_with(rel, &Overrides::default(), |s| s)
 }
 
 pub(crate) fn run_with(
     rel: &str,
     overrides: &Overrides,
-    edit: impl FnOnce(&mut Scenario),
+    edit: impl FnOnce(Scenario) -> Scenario,
 ) -> Vec<CaseResult> {
-    let mut sc = Scenario::load(&data(rel), overrides).expect("shipped scenario is valid");
-    edit(&mut sc);
+    let sc = edit(Scenario::load(&data(rel), overrides).expect("shipped scenario is valid"));
     sc.simulate_all()
         .into_iter()
         .map(|r| r.expect("shipped scenario runs"))
@@ -189,14 +188,14 @@ fn worst_against(scenario: &str, fixture: &str) -> ([f64; 6], usize) {
         next: 0,
         worst: [0.0; 6],
     };
-    let x0 = sc.initial.to_vector();
-    match &sc.cases[0].plan {
+    let x0 = sc.initial().to_vector();
+    match sc.cases()[0].plan() {
         acutus::scenario::Plan::Schedule(d) => {
-            acutus::scenario::simulate(&sc.vehicle, &sc.settings, &x0, &mut d.clone(), &mut cmp)
+            acutus::scenario::simulate(sc.vehicle(), sc.settings(), &x0, &mut d.clone(), &mut cmp)
                 .unwrap();
         }
         acutus::scenario::Plan::Flight(d) => {
-            acutus::scenario::simulate(&sc.vehicle, &sc.settings, &x0, &mut d.clone(), &mut cmp)
+            acutus::scenario::simulate(sc.vehicle(), sc.settings(), &x0, &mut d.clone(), &mut cmp)
                 .unwrap();
         }
         _ => panic!("a schedule or flight scenario"),

@@ -232,14 +232,9 @@ fn run(v: &Vehicle, volts: f64, x0: State, duration_s: f64) -> (Vec<(f64, State)
     let mut act = ActuatorSchedule::default();
     act.set_thruster(0, Signal::Constant(volts));
     let mut driver = Schedule::new(Default::default(), None).with_actuators(act);
-    let settings = RunSettings {
-        method: acutus::integrator::Method::Rk4,
-        dt_s: 0.01,
-        duration_s,
-        input_timing: acutus::config::InputTiming::Held,
-        decimation: 1,
-        t0_s: 0.0,
-    };
+    let settings = RunSettings::default()
+        .with_duration_s(duration_s)
+        .expect("a valid duration");
     let mut keep = Keep(Vec::new(), TrackMetrics::default());
     simulate(v, &settings, &x0.to_vector(), &mut driver, &mut keep).unwrap();
     (keep.0, keep.1)
@@ -374,7 +369,7 @@ fn every_acutus_scenario_loads() {
         "scenarios/pitch.toml",
     ] {
         let sc = acutus::scenario::Scenario::load(&data(rel), &Overrides::default()).unwrap();
-        assert_eq!(sc.vehicle.name(), "acutus", "{rel}");
+        assert_eq!(sc.vehicle().name(), "acutus", "{rel}");
     }
 }
 
