@@ -8,7 +8,7 @@ use crate::config::ConfigError;
 use crate::estimate::EstimateError;
 use crate::math::TableError;
 use crate::output::OutputError;
-use crate::scenario::{RunError, SimError};
+use crate::scenario::{RunError, SettingsError, SimError};
 use crate::vehicle::HullError;
 
 /// Any failure of the library, with the process exit code it maps to.
@@ -37,14 +37,7 @@ use crate::vehicle::HullError;
 /// fn main() -> Result<(), acutus::Error> {
 ///     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/vehicles/acutus/vehicle.toml");
 ///     let vehicle = load_vehicle(&path)?;
-///     let settings = RunSettings {
-///         method: Method::Rk4,
-///         dt_s: 0.01,
-///         duration_s: 0.1,
-///         input_timing: InputTiming::Held,
-///         decimation: 1,
-///         t0_s: 0.0,
-///     };
+///     let settings = RunSettings::default().with_duration_s(0.1)?;
 ///     let x0 = State::at_rest(Vector3::new(0.0, 0.0, 2.0), EulerZyx::default()).to_vector();
 ///     let outcome = simulate(&vehicle, &settings, &x0, &mut Idle, &mut NoObserver)?;
 ///     assert_eq!(outcome.steps, 10);
@@ -72,6 +65,9 @@ pub enum Error {
     /// Results could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// Run settings built in code are out of range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
 }
 
 impl From<RunError> for Error {
@@ -94,7 +90,8 @@ impl Error {
             | Error::Table(_)
             | Error::Hull(_)
             | Error::Estimate(_)
-            | Error::Output(_) => 2,
+            | Error::Output(_)
+            | Error::Settings(_) => 2,
         }
     }
 }
