@@ -6,7 +6,10 @@
 //!
 //! `cargo run --release --example 01_build_vehicle_in_code`
 
-use acutus::actuators::{ControlSurface, SurfaceKind, Thruster};
+use acutus::actuators::{
+    ControlSurface, ControlSurfaceParams, CpArm, RotationalFlow, SurfaceCoefficients, SurfaceKind,
+    Thruster,
+};
 use acutus::config::InputTiming;
 use acutus::hydro::{AddedMass, Damping, Restoring};
 use acutus::integrator::Method;
@@ -69,17 +72,22 @@ pub fn vehicle() -> Vehicle {
         Extrapolation::Clamp,
     )
     .expect("valid table");
-    let rudder = ControlSurface::new(
-        "rudder",
-        SurfaceKind::Rudder,
-        0.02,
-        Vector3::new(-0.6, 0.0, 0.0),
-        Unit::new_normalize(-Vector3::z()),
-        table,
-        (0, 1),
-        (-0.6, 0.6),
-        true,
-    );
+    let rudder = ControlSurface::new(ControlSurfaceParams {
+        name: "rudder".into(),
+        kind: SurfaceKind::Rudder,
+        area_m2: 0.02,
+        r_hinge_m: Vector3::new(-0.6, 0.0, 0.0),
+        arm_m: Vector3::zeros(),
+        arm_rotation: CpArm::Deflection,
+        hinge: Unit::new_normalize(-Vector3::z()),
+        coefficients: SurfaceCoefficients {
+            table,
+            cl_column: 0,
+            cd_column: 1,
+        },
+        limits_rad: (-0.6, 0.6),
+        rotational_flow: RotationalFlow::Included,
+    });
     let thrust = Table::from_columns(
         Path::new("thruster"),
         "voltage_v",

@@ -6,7 +6,10 @@ mod control_surface;
 mod rotor;
 mod thruster;
 
-pub use control_surface::{ControlSurface, CpArm, SurfaceKind, SurfaceLoads};
+pub use control_surface::{
+    ControlSurface, ControlSurfaceParams, CpArm, RotationalFlow, SurfaceCoefficients, SurfaceKind,
+    SurfaceLoads,
+};
 pub(crate) use control_surface::{PairFlow, PlanePair, SectionFlow, SurfacePose};
 pub use rotor::{Rotor, RotorCurve};
 pub use thruster::Thruster;

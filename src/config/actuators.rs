@@ -2,8 +2,8 @@
 
 use super::{ConfigError, Source, positive};
 use crate::actuators::{
-    ControlSurface, CpArm, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS, Rotor, RotorCurve, SurfaceKind,
-    Thruster,
+    ControlSurface, ControlSurfaceParams, CpArm, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS,
+    RotationalFlow, Rotor, RotorCurve, SurfaceCoefficients, SurfaceKind, Thruster,
 };
 use crate::math::{Extrapolation, Table, XColumn};
 use nalgebra::{Unit, Vector3};
@@ -207,20 +207,26 @@ pub(super) fn build_surfaces(
                 ));
             }
         };
-        out.push(
-            ControlSurface::new(
-                c.name.clone(),
-                c.kind,
-                c.area_m2,
-                hinge_point,
-                hinge,
+        out.push(ControlSurface::new(ControlSurfaceParams {
+            name: c.name.clone(),
+            kind: c.kind,
+            area_m2: c.area_m2,
+            r_hinge_m: hinge_point,
+            arm_m: arm,
+            arm_rotation: c.cp_arm_rotation,
+            hinge,
+            coefficients: SurfaceCoefficients {
                 table,
-                (0, 1),
-                (lo.to_radians(), hi.to_radians()),
-                c.rotational_flow,
-            )
-            .with_arm(hinge_point, arm, c.cp_arm_rotation),
-        );
+                cl_column: 0,
+                cd_column: 1,
+            },
+            limits_rad: (lo.to_radians(), hi.to_radians()),
+            rotational_flow: if c.rotational_flow {
+                RotationalFlow::Included
+            } else {
+                RotationalFlow::Ignored
+            },
+        }));
     }
     Ok(out)
 }

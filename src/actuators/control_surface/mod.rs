@@ -41,6 +41,56 @@ pub enum CpArm {
     FlowAngleEq9,
 }
 
+/// Whether the section flow at the centre of pressure includes the part that the body's
+/// rotation gives it, ω_b × r_cp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RotationalFlow {
+    /// v_cp = v_b + ω_b × r_cp (at the centre of pressure at zero deflection): the surface
+    /// damps the rotation.
+    Included,
+    /// v_cp = v_b: the surface sees the translation alone.
+    Ignored,
+}
+
+/// A table of lift and drag coefficients against the angle of attack α (its x in rad, over
+/// 0-90°), and which of its columns holds which.
+#[derive(Debug, Clone)]
+pub struct SurfaceCoefficients {
+    /// The table, x = α (rad).
+    pub table: Table,
+    /// The column holding the lift coefficient C_L.
+    pub cl_column: usize,
+    /// The column holding the drag coefficient C_D.
+    pub cd_column: usize,
+}
+
+/// What [`ControlSurface::new`] builds a surface from, checked by the caller: area > 0, a unit
+/// hinge not parallel to body x, coefficient columns in the table, limits lo < hi.
+#[derive(Debug, Clone)]
+pub struct ControlSurfaceParams {
+    /// Unique name (scenarios may address a surface by name).
+    pub name: String,
+    /// Rudder or flap.
+    pub kind: SurfaceKind,
+    /// Plate area A, m².
+    pub area_m2: f64,
+    /// A point on the hinge line, {b}, m: the centre of pressure when `arm_m` is zero.
+    pub r_hinge_m: Vector3<f64>,
+    /// Lever arm from the hinge point to the centre of pressure at zero rotation, {b}, m.
+    pub arm_m: Vector3<f64>,
+    /// How the lever arm turns (irrelevant for a zero arm).
+    pub arm_rotation: CpArm,
+    /// Hinge axis ĥ, {b}; a positive deflection rotates the plate about it by the right-hand
+    /// rule.
+    pub hinge: Unit<Vector3<f64>>,
+    /// C_L and C_D against α.
+    pub coefficients: SurfaceCoefficients,
+    /// Deflection limits (lo, hi), rad.
+    pub limits_rad: (f64, f64),
+    /// Whether the flow at the centre of pressure includes ω × r_cp.
+    pub rotational_flow: RotationalFlow,
+}
+
 /// Intermediate quantities of one surface evaluation, for tests, diagnostics and output.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SurfaceLoads {
@@ -90,7 +140,7 @@ pub struct ControlSurface {
     cl_col: usize,
     cd_col: usize,
     limits_rad: (f64, f64),
-    rotational_flow: bool,
+    rotational_flow: RotationalFlow,
     // Derived from the fields above by the constructors, for the hot loop.
     // (C_D, C_L) against α.
     cd_cl: ColumnPair,
@@ -206,36 +256,40 @@ impl HingeRotation {
 }
 
 impl ControlSurface {
-    /// Builds a surface with a fixed centre of pressure from checked values: area > 0, unit
-    /// hinge not parallel to body x, a table with x = α (rad) whose columns `cl_col` and
-    /// `cd_col` hold C_L and C_D, limits lo < hi (rad). See [`ControlSurface::with_arm`].
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        name: impl Into<String>,
-        kind: SurfaceKind,
-        area_m2: f64,
-        r_cp_m: Vector3<f64>,
-        hinge: Unit<Vector3<f64>>,
-        coefficients: Table,
-        (cl_col, cd_col): (usize, usize),
-        limits_rad: (f64, f64),
-        rotational_flow: bool,
-    ) -> Self {
-        Self {
-            name: name.into(),
+    /// Builds a surface from checked values (see [`ControlSurfaceParams`]).
+    pub fn new(params: ControlSurfaceParams) -> Self {
+        let ControlSurfaceParams {
+            name,
             kind,
             area_m2,
-            r_hinge_m: r_cp_m,
-            arm_m: Vector3::zeros(),
-            arm_rotation: CpArm::Deflection,
+            r_hinge_m,
+            arm_m,
+            arm_rotation,
             hinge,
-            cd_cl: coefficients.pair(cd_col, cl_col),
-            coefficients,
-            cl_col,
-            cd_col,
+            coefficients:
+                SurfaceCoefficients {
+                    table,
+                    cl_column,
+                    cd_column,
+                },
             limits_rad,
             rotational_flow,
-            r_cp_m,
+        } = params;
+        Self {
+            name,
+            kind,
+            area_m2,
+            r_hinge_m,
+            arm_m,
+            arm_rotation,
+            hinge,
+            cd_cl: table.pair(cd_column, cl_column),
+            coefficients: table,
+            cl_col: cl_column,
+            cd_col: cd_column,
+            limits_rad,
+            rotational_flow,
+            r_cp_m: r_hinge_m + arm_m,
             turn: HingeRotation::new(&hinge),
         }
     }
@@ -255,8 +309,8 @@ impl ControlSurface {
         self.area_m2
     }
 
-    /// Makes the centre of pressure move: hinge point `r_hinge_m` plus the lever arm `arm_m`
-    /// (both {b}, m, the arm at zero rotation) turned as `rotation` says.
+    /// The same surface with another centre of pressure: hinge point `r_hinge_m` plus the
+    /// lever arm `arm_m` (both {b}, m, the arm at zero rotation) turned as `rotation` says.
     pub fn with_arm(
         mut self,
         r_hinge_m: Vector3<f64>,
@@ -320,9 +374,10 @@ impl ControlSurface {
         self.limits_rad
     }
 
-    /// Whether the section flow includes the rotational part ω × r_cp.
+    /// Whether the section flow includes the rotational part ω × r_cp
+    /// ([`RotationalFlow::Included`]).
     pub fn rotational_flow(&self) -> bool {
-        self.rotational_flow
+        self.rotational_flow == RotationalFlow::Included
     }
 
     /// The coefficient table.
@@ -384,10 +439,11 @@ impl ControlSurface {
         // the flow.
         let plane = match r_cp {
             Some(r) if self.hinge.x == 0.0 => {
-                let flow = if self.rotational_flow {
-                    (self.r_cp_m.cross(&chord), self.r_cp_m.cross(&normal))
-                } else {
-                    (Vector3::zeros(), Vector3::zeros())
+                let flow = match self.rotational_flow {
+                    RotationalFlow::Included => {
+                        (self.r_cp_m.cross(&chord), self.r_cp_m.cross(&normal))
+                    }
+                    RotationalFlow::Ignored => (Vector3::zeros(), Vector3::zeros()),
                 };
                 Some(PlaneFrame {
                     flow_c: flow.0,
@@ -448,7 +504,7 @@ impl ControlSurface {
         let (chord, normal) = (&pose.chord, &pose.normal);
         let mut vc = v_b.dot(chord);
         let mut vn = v_b.dot(normal);
-        if self.rotational_flow {
+        if self.rotational_flow == RotationalFlow::Included {
             vc += omega_b.dot(&plane.flow_c);
             vn += omega_b.dot(&plane.flow_n);
         }
@@ -505,7 +561,7 @@ impl ControlSurface {
     ) -> SurfaceLoads {
         let h = self.hinge.into_inner();
         let mut v = *v_b;
-        if self.rotational_flow {
+        if self.rotational_flow == RotationalFlow::Included {
             // The flow at the nominal centre of pressure (the arm's own motion is second order).
             v += omega_b.cross(&self.r_cp_m);
         }
@@ -686,7 +742,10 @@ impl PlanePair {
         let lanes = |a: [&Vector3<f64>; 2], b: [&Vector3<f64>; 2]| {
             std::array::from_fn(|k| std::array::from_fn(|j| two(a[j][k], b[j][k])))
         };
-        let all = |on: bool| f64::from_bits(if on { u64::MAX } else { 0 });
+        let all = |s: &ControlSurface| {
+            let on = s.rotational_flow == RotationalFlow::Included;
+            f64::from_bits(if on { u64::MAX } else { 0 })
+        };
         // ½ρA as ControlSurface::loads_from_flow forms it.
         let half_rho_a = |s: &ControlSurface| 0.5 * rho * s.area_m2;
         Some(Self {
@@ -696,7 +755,7 @@ impl PlanePair {
             ),
             flow: lanes([&fa.flow_c, &fa.flow_n], [&fb.flow_c, &fb.flow_n]),
             arm: lanes([&fa.arm_c, &fa.arm_n], [&fb.arm_c, &fb.arm_n]),
-            rotational: two(all(a.rotational_flow), all(b.rotational_flow)),
+            rotational: two(all(a), all(b)),
             half_rho_a: two(half_rho_a(a), half_rho_a(b)),
         })
     }
@@ -840,7 +899,7 @@ mod tests {
     ) -> SurfaceLoads {
         let h = s.hinge.into_inner();
         let mut v = *v_b;
-        if s.rotational_flow {
+        if s.rotational_flow() {
             v += omega_b.cross(&(s.r_hinge_m + s.arm_m));
         }
         let v_p = v - h * h.dot(&v);
@@ -906,7 +965,7 @@ mod tests {
             prop_assume!(h.norm() > 0.1 && h.normalize().x.abs() < 0.99);
             let arm = Vector3::from_fn(|i, _| if arm_zeros[i] { 0.0 } else { arm[i] });
             let rotation = if flow_angle { CpArm::FlowAngleEq9 } else { CpArm::Deflection };
-            let s = plate(SurfaceKind::Rudder, 0.01, Vector3::zeros(), h, rotational_flow)
+            let s = plate(SurfaceKind::Rudder, 0.01, Vector3::zeros(), h, flow(rotational_flow))
                 .with_arm(Vector3::from(r_hinge), arm, rotation);
             let (v, w) = (Vector3::from(v), Vector3::from(w));
             let fast = s.loads(delta, &v, &w, 1000.0);
@@ -943,7 +1002,7 @@ mod tests {
             // step-by-step one give the same loads to rounding.
             let h = Vector3::new(0.0, hinge_angle.cos(), hinge_angle.sin());
             let arm = if zero_arm { Vector3::zeros() } else { Vector3::from(arm) };
-            let s = plate(SurfaceKind::Flap, 0.02, Vector3::zeros(), h, rotational_flow)
+            let s = plate(SurfaceKind::Flap, 0.02, Vector3::zeros(), h, flow(rotational_flow))
                 .with_arm(Vector3::from(r_hinge), arm, CpArm::Deflection);
             let (v, w) = (Vector3::from(v), Vector3::from(w));
             let pose = s.pose(delta, ControlSurface::sin_cos(delta));
@@ -971,7 +1030,13 @@ mod tests {
         // lifts differ by 2.4e-12 of the lift itself but by 4e-15 of the drag.
         let hinge_angle: f64 = 2.834383745112029;
         let h = Vector3::new(0.0, hinge_angle.cos(), hinge_angle.sin());
-        let s = plate(SurfaceKind::Flap, 0.02, Vector3::zeros(), h, false);
+        let s = plate(
+            SurfaceKind::Flap,
+            0.02,
+            Vector3::zeros(),
+            h,
+            RotationalFlow::Ignored,
+        );
         let v = Vector3::new(-2.2394909534274494, 0.3127710402039216, -1.2080465676783712);
         let delta = 0.4409670899694953;
         let pose = s.pose(delta, ControlSurface::sin_cos(delta));
@@ -991,7 +1056,7 @@ mod tests {
             0.01,
             Vector3::new(-0.3, 0.0, 0.0),
             Vector3::new(0.2, 0.0, -1.0),
-            true,
+            RotationalFlow::Included,
         );
         assert!(
             oblique
@@ -999,14 +1064,14 @@ mod tests {
                 .plane
                 .is_none()
         );
-        let eq9 = rudder(Vector3::new(-0.3, 0.0, 0.0), true).with_arm(
+        let eq9 = rudder(Vector3::new(-0.3, 0.0, 0.0), RotationalFlow::Included).with_arm(
             Vector3::new(-0.3, 0.0, 0.0),
             Vector3::new(-0.02, 0.0, 0.0),
             CpArm::FlowAngleEq9,
         );
         assert!(eq9.pose(0.1, ControlSurface::sin_cos(0.1)).plane.is_none());
         assert!(
-            rudder(Vector3::new(-0.3, 0.0, 0.0), true)
+            rudder(Vector3::new(-0.3, 0.0, 0.0), RotationalFlow::Included)
                 .pose(0.1, ControlSurface::sin_cos(0.1))
                 .plane
                 .is_some()
@@ -1037,40 +1102,65 @@ mod tests {
         area_m2: f64,
         r_cp_m: Vector3<f64>,
         hinge: Vector3<f64>,
-        rotational_flow: bool,
+        rotational_flow: RotationalFlow,
     ) -> ControlSurface {
-        ControlSurface::new(
-            kind.as_str(),
+        ControlSurface::new(params(
             kind,
             area_m2,
             r_cp_m,
-            Unit::new_normalize(hinge),
-            table(),
-            (0, 1),
+            hinge,
             (-1.0, 1.0),
             rotational_flow,
-        )
+        ))
     }
 
-    fn rudder(r: Vector3<f64>, rotational_flow: bool) -> ControlSurface {
-        ControlSurface::new(
-            "rudder",
-            SurfaceKind::Rudder,
-            0.01,
-            r,
-            Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0)),
-            table(),
-            (0, 1),
-            (-0.6, 0.6),
+    fn rudder(r: Vector3<f64>, rotational_flow: RotationalFlow) -> ControlSurface {
+        let hinge = Vector3::new(0.0, 0.0, -1.0);
+        let kind = SurfaceKind::Rudder;
+        ControlSurface::new(params(kind, 0.01, r, hinge, (-0.6, 0.6), rotational_flow))
+    }
+
+    /// The rotational flow included or not.
+    fn flow(included: bool) -> RotationalFlow {
+        if included {
+            RotationalFlow::Included
+        } else {
+            RotationalFlow::Ignored
+        }
+    }
+
+    /// A surface of `table()` with a fixed centre of pressure `r_cp_m`.
+    fn params(
+        kind: SurfaceKind,
+        area_m2: f64,
+        r_cp_m: Vector3<f64>,
+        hinge: Vector3<f64>,
+        limits_rad: (f64, f64),
+        rotational_flow: RotationalFlow,
+    ) -> ControlSurfaceParams {
+        ControlSurfaceParams {
+            name: kind.as_str().into(),
+            kind,
+            area_m2,
+            r_hinge_m: r_cp_m,
+            arm_m: Vector3::zeros(),
+            arm_rotation: CpArm::Deflection,
+            hinge: Unit::new_normalize(hinge),
+            coefficients: SurfaceCoefficients {
+                table: table(),
+                cl_column: 0,
+                cd_column: 1,
+            },
+            limits_rad,
             rotational_flow,
-        )
+        }
     }
 
     #[test]
     fn planar_case_matches_paper_equations() {
         // Paper eq. (3)-(9) for u0, v0 > 0, with the lever arms r_x (CP x), r_z (CP z).
         let (rx, rz) = (-0.3, 0.06);
-        let s = rudder(Vector3::new(rx, 0.0, rz), false);
+        let s = rudder(Vector3::new(rx, 0.0, rz), RotationalFlow::Ignored);
         let rho = 1000.0;
         for (u, v, delta_deg) in [(2.0, 0.05, 15.0), (1.5, -0.1, 20.0), (1.0, 0.0, 5.0)] {
             let d = f64::to_radians(delta_deg);
@@ -1093,7 +1183,7 @@ mod tests {
 
     #[test]
     fn zero_angle_of_attack_gives_pure_drag() {
-        let s = rudder(Vector3::new(-0.3, 0.0, 0.0), false);
+        let s = rudder(Vector3::new(-0.3, 0.0, 0.0), RotationalFlow::Ignored);
         let l = s.loads(0.0, &Vector3::new(2.0, 0.0, 0.0), &Vector3::zeros(), 1000.0);
         assert_eq!(l.alpha_rad, 0.0);
         assert_eq!(l.lift_n, 0.0);
@@ -1109,7 +1199,7 @@ mod tests {
     fn a_still_plate_takes_no_loads() {
         // The in-plane evaluation has no branch for V = 0: the loads must still come out zero,
         // also where v_c² + v_n² underflows, and with the rotational flow on.
-        let s = rudder(Vector3::new(-0.3, 0.0, 0.0), true);
+        let s = rudder(Vector3::new(-0.3, 0.0, 0.0), RotationalFlow::Included);
         assert!(s.pose(0.2, ControlSurface::sin_cos(0.2)).plane.is_some());
         for v in [0.0, 1e-200, -3e-170] {
             let l = s.loads(0.2, &Vector3::new(v, v, v), &Vector3::zeros(), 1000.0);
@@ -1128,7 +1218,7 @@ mod tests {
 
     #[test]
     fn lift_changes_sign_with_deflection_and_drag_opposes_flow() {
-        let s = rudder(Vector3::new(-0.3, 0.0, 0.1), true);
+        let s = rudder(Vector3::new(-0.3, 0.0, 0.1), RotationalFlow::Included);
         let v = Vector3::new(1.5, 0.2, -0.1);
         let w = Vector3::new(0.1, -0.2, 0.3);
         let plus = s.loads(0.3, &v, &w, 1000.0);
@@ -1174,7 +1264,7 @@ mod tests {
             0.02,
             Vector3::zeros(),
             Vector3::y(),
-            false,
+            RotationalFlow::Ignored,
         );
         let hinge = Vector3::new(-0.09, 0.138, 0.03);
         let arm = Vector3::new(-0.075, 0.0, 0.0);
@@ -1216,7 +1306,7 @@ mod tests {
     fn rotational_flow_adds_yaw_damping() {
         // A tail rudder at zero deflection, yawing in place: ω × r gives a sway flow at the tail
         // whose lift opposes the rotation.
-        let s = rudder(Vector3::new(-0.4, 0.0, 0.0), true);
+        let s = rudder(Vector3::new(-0.4, 0.0, 0.0), RotationalFlow::Included);
         let l = s.loads(
             0.0,
             &Vector3::new(1.0, 0.0, 0.0),
@@ -1224,7 +1314,7 @@ mod tests {
             1000.0,
         );
         assert!(l.wrench[5] < 0.0, "{l:?}");
-        let off = rudder(Vector3::new(-0.4, 0.0, 0.0), false);
+        let off = rudder(Vector3::new(-0.4, 0.0, 0.0), RotationalFlow::Ignored);
         assert_eq!(
             off.loads(
                 0.0,
