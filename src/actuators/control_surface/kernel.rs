@@ -1,0 +1,159 @@
+//! The control surfaces' one load kernel: the angle of attack and the lift and drag of the
+//! paper's eq. (2), resolved on the chord and the normal of the section, written once over a
+//! lane type: `f64` for one surface, `wide::f64x2` for two side by side ([`super::PlanePair`]).
+//! Every evaluation path calls it (the in-plane one, the pair, the general one for an oblique
+//! hinge or an arm that follows the flow); each path keeps only its geometry: which velocity,
+//! on which basis, about which point. A change of the lift or drag model is a change here.
+//! Touches `math` for the first-quadrant arctangent and the C_D, C_L tables.
+
+use crate::math::{ColumnPair, atan2_first_quadrant, atan2_first_quadrant_pair};
+use std::ops::{Add, Mul, Neg, Sub};
+use wide::f64x2;
+
+/// One or more doubles evaluated side by side, each lane through the same operations in the
+/// same order as a lone `f64`, so that a lane's result is the scalar one, bit for bit.
+pub(super) trait Lane:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    /// Each lane's table of (C_D, C_L) against α.
+    type Tables<'a>: Copy;
+
+    /// √x, lane by lane (correctly rounded).
+    fn sqrt(self) -> Self;
+
+    /// |x|, lane by lane.
+    fn abs(self) -> Self;
+
+    /// `positive` in the lanes where `test > 0`, `otherwise` in the others (NaN included).
+    fn where_positive(test: Self, positive: Self, otherwise: Self) -> Self;
+
+    /// atan2(y, x) ∈ [0, π/2] for y, x ≥ 0: [`atan2_first_quadrant`] lane by lane.
+    fn atan2_first_quadrant(y: Self, x: Self) -> Self;
+
+    /// (C_D(α), C_L(α)), each lane from its own table.
+    fn coefficients(tables: Self::Tables<'_>, alpha_rad: Self) -> (Self, Self);
+}
+
+impl Lane for f64 {
+    type Tables<'a> = &'a ColumnPair;
+
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+
+    #[inline(always)]
+    fn where_positive(test: Self, positive: Self, otherwise: Self) -> Self {
+        if test > 0.0 { positive } else { otherwise }
+    }
+
+    #[inline(always)]
+    fn atan2_first_quadrant(y: Self, x: Self) -> Self {
+        atan2_first_quadrant(y, x)
+    }
+
+    #[inline(always)]
+    fn coefficients(table: &ColumnPair, alpha_rad: Self) -> (Self, Self) {
+        table.eval(alpha_rad)
+    }
+}
+
+impl Lane for f64x2 {
+    type Tables<'a> = [&'a ColumnPair; 2];
+
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64x2::sqrt(self)
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64x2::abs(self)
+    }
+
+    #[inline(always)]
+    fn where_positive(test: Self, positive: Self, otherwise: Self) -> Self {
+        test.simd_gt(f64x2::ZERO).bitselect(positive, otherwise)
+    }
+
+    #[inline(always)]
+    fn atan2_first_quadrant(y: Self, x: Self) -> Self {
+        atan2_first_quadrant_pair(y, x)
+    }
+
+    #[inline(always)]
+    fn coefficients([a, b]: [&ColumnPair; 2], alpha_rad: Self) -> (Self, Self) {
+        // A lookup is a search and a load: one lane at a time.
+        let alpha = alpha_rad.to_array();
+        let ((cd_a, cl_a), (cd_b, cl_b)) = (a.eval(alpha[0]), b.eval(alpha[1]));
+        (f64x2::from([cd_a, cd_b]), f64x2::from([cl_a, cl_b]))
+    }
+}
+
+/// The angle of attack α = atan2(|v_n|, |v_c|) ∈ [0, π/2] (rad) of a section flow with
+/// components v_c along the chord and v_n along the normal (m/s): the angle between the flow
+/// line and the chord line, whichever way either points. atan2(0, 0) = 0: a still plate gets
+/// α = 0 (and no loads from [`section_loads`]).
+#[inline(always)]
+pub(super) fn angle_of_attack<L: Lane>(vc: L, vn: L) -> L {
+    L::atan2_first_quadrant(vn.abs(), vc.abs())
+}
+
+/// The loads of one section (lane by lane): its speed and the lift and drag magnitudes, and the
+/// force's components on the chord and the normal.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SectionLoads<L> {
+    /// V = |v_p|, m/s.
+    pub(super) speed_m_s: L,
+    /// F_d = ½ρAV²C_D, N.
+    pub(super) drag_n: L,
+    /// F_l = ½ρAV²C_L, N.
+    pub(super) lift_n: L,
+    /// f_c = F·ĉ, N.
+    pub(super) fc: L,
+    /// f_n = F·n̂, N.
+    pub(super) fn_: L,
+}
+
+/// Lift and drag of a flat plate in the section flow v_p = v_c ĉ + v_n n̂ (m/s; ĉ the chord,
+/// n̂ = ĥ × ĉ the normal, with the hinge ĥ an orthonormal basis), angle of attack
+/// α = [`angle_of_attack`]`(v_c, v_n)`, each lane's (C_D, C_L) tabulated against α in
+/// `tables`, and `half_rho_a` = ½ρA (kg/m):
+///
+/// ```text
+/// V² = v_c² + v_n²,  q = ½ρA V²
+/// F_d = q C_D(α),  F_l = q C_L(α)                                     paper eq. (2)
+/// F = -F_d v̂_p + F_l l̂,  l̂ = σ (v_c n̂ - v_n ĉ) / V,  σ = -1 if v_c v_n > 0, else 1
+/// F = f_c ĉ + f_n n̂,  f_c = -½ρAV (C_D v_c + σ C_L v_n),  f_n = ½ρAV (σ C_L v_c - C_D v_n)
+/// ```
+/// Drag is anti-parallel to the section flow; lift perpendicular to it in the section plane,
+/// on the side opposite v_n (the side the water pushes the plate). F_d v_c / V = ½ρA V C_D v_c:
+/// the speed multiplies instead of dividing, so there is no branch for a still plate: V = 0
+/// makes every load zero (C_D and C_L are finite at any α).
+#[inline(always)]
+pub(super) fn section_loads<L: Lane>(
+    vc: L,
+    vn: L,
+    alpha_rad: L,
+    tables: L::Tables<'_>,
+    half_rho_a: L,
+) -> SectionLoads<L> {
+    let speed2 = vc * vc + vn * vn;
+    let speed = speed2.sqrt();
+    let (cd, cl) = L::coefficients(tables, alpha_rad);
+    let q = half_rho_a * speed2;
+    let scl = L::where_positive(vc * vn, -cl, cl);
+    let k = half_rho_a * speed;
+    SectionLoads {
+        speed_m_s: speed,
+        drag_n: q * cd,
+        lift_n: q * cl,
+        fc: -k * (cd * vc + scl * vn),
+        fn_: k * (scl * vc - cd * vn),
+    }
+}
