@@ -1,11 +1,11 @@
 //! One control surface's loads at a [`SurfacePose`], by either of two paths that both take
-//! the angle of attack, lift and drag from the one kernel (`kernel`): the in-plane path for a
+//! the angle of attack, lift and drag from the kernel (`kernel`): the in-plane path for a
 //! hinge normal to body x, which resolves the flow on the chord and normal with the cross
 //! products taken in the pose, and the general path for any hinge or an arm that follows the
-//! flow. The vehicle's derivative calls the two passes [`ControlSurface::section_flow_posed`]
+//! flow, in body axes. The vehicle's derivative calls the two passes [`ControlSurface::section_flow_posed`]
 //! and [`ControlSurface::wrench_with_flow`]; [`ControlSurface::loads`] goes through here too.
 
-use super::kernel::{angle_of_attack, section_loads};
+use super::kernel::{angle_of_attack, body_force, lift_and_drag, section_loads};
 use super::pose::{PlaneFrame, SurfacePose};
 use super::{ControlSurface, RotationalFlow, SurfaceLoads};
 use nalgebra::{Vector3, Vector6};
@@ -105,15 +105,17 @@ impl ControlSurface {
     }
 
     /// The general path, for any hinge and either arm rotation: the flow at the centre of
-    /// pressure, projected on the section plane and resolved on the pose's orthonormal ĉ, n̂,
-    /// through the kernel, with the centre of pressure found from the flow where the arm
-    /// follows it:
+    /// pressure projected on the section plane, the angle of attack from its components on the
+    /// chord and the normal, the kernel's lift and drag directed in body axes, and the centre
+    /// of pressure found from the flow where the arm follows it:
     ///
     /// ```text
-    /// v = v_b (+ ω × r_cp,0),  v_p = v - ĥ(ĥ·v),  v_c = v_p·ĉ,  v_n = v_p·n̂
-    /// F = f_c ĉ + f_n n̂,  τ = [F; r_cp × F]
+    /// v = v_b (+ ω × r_cp,0),  v_p = v - ĥ(ĥ·v),  V² = |v_p|²
+    /// α = atan2(|v_p·n̂|, |v_p·ĉ|),  F = -F_d v̂_p + F_l l̂,  τ = [F; r_cp × F]
     /// ```
-    /// the same loads as the in-plane path up to rounding (see the tests).
+    /// the same loads as the in-plane path up to rounding (see the tests). For a hinge not
+    /// normal to body x, ĉ = R(ĥ, δ) x̂_b leaves the section plane and ĉ, n̂ are not unit
+    /// vectors, but v_p·ĉ and v_p·n̂ scale alike (by |ĥ × ĉ|), which leaves α as it is.
     #[inline(always)]
     pub(super) fn loads_general(
         &self,
@@ -129,11 +131,15 @@ impl ControlSurface {
             v += omega_b.cross(&self.r_cp_m);
         }
         let v_p = v - h * h.dot(&v);
+        let speed2 = v_p.norm_squared();
+        if speed2 == 0.0 {
+            return SurfaceLoads::default();
+        }
         let (chord, normal) = (&pose.chord, &pose.normal);
         let (vc, vn) = (v_p.dot(chord), v_p.dot(normal));
         let alpha_rad = angle_of_attack(vc, vn);
-        let l = section_loads(vc, vn, alpha_rad, &self.cd_cl, 0.5 * rho * self.area_m2);
-        let f = chord * l.fc + normal * l.fn_;
+        let l = lift_and_drag(speed2, alpha_rad, &self.cd_cl, 0.5 * rho * self.area_m2);
+        let f = body_force(&h, normal, &v_p, vn, &l);
         let r_cp = match pose.r_cp {
             Some(r) => r,
             None => self.r_hinge_m + self.arm_at_flow_angle(&v_p),

@@ -1,12 +1,14 @@
-//! The control surfaces' one load kernel: the angle of attack and the lift and drag of the
-//! paper's eq. (2), resolved on the chord and the normal of the section, written once over a
-//! lane type: `f64` for one surface, `wide::f64x2` for two side by side ([`super::PlanePair`]).
-//! Every evaluation path calls it (the in-plane one, the pair, the general one for an oblique
-//! hinge or an arm that follows the flow); each path keeps only its geometry: which velocity,
-//! on which basis, about which point. A change of the lift or drag model is a change here.
-//! Touches `math` for the first-quadrant arctangent and the C_D, C_L tables.
+//! The control surfaces' load kernel: the angle of attack and the lift and drag model of the
+//! paper's eq. (2), written once over a lane type: `f64` for one surface, `wide::f64x2` for two
+//! side by side ([`super::PlanePair`]). Every evaluation path calls it: the in-plane one and the
+//! pair through [`section_loads`] (the force on the chord and the normal), the general one (an
+//! oblique hinge, an arm that follows the flow) through [`lift_and_drag`] and [`body_force`]
+//! (the same force on body axes). Each path keeps only its geometry: which velocity, on which
+//! basis, about which point. A change of the lift or drag model is a change here. Touches
+//! `math` for the first-quadrant arctangent and the C_D, C_L tables.
 
 use crate::math::{ColumnPair, atan2_first_quadrant, atan2_first_quadrant_pair};
+use nalgebra::Vector3;
 use std::ops::{Add, Mul, Neg, Sub};
 use wide::f64x2;
 
@@ -104,6 +106,51 @@ pub(super) fn angle_of_attack<L: Lane>(vc: L, vn: L) -> L {
     L::atan2_first_quadrant(vn.abs(), vc.abs())
 }
 
+/// The lift and drag magnitudes of a section (lane by lane) and the coefficients they come
+/// from.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct LiftDrag<L> {
+    /// V = |v_p|, m/s.
+    pub(super) speed_m_s: L,
+    /// C_D(α).
+    pub(super) cd: L,
+    /// C_L(α).
+    pub(super) cl: L,
+    /// F_d = ½ρAV²C_D, N.
+    pub(super) drag_n: L,
+    /// F_l = ½ρAV²C_L, N.
+    pub(super) lift_n: L,
+}
+
+/// The lift and drag model of a flat plate, paper eq. (2): for the squared section speed V²
+/// (m²/s²), the angle of attack α (rad, from [`angle_of_attack`]), each lane's (C_D, C_L)
+/// tabulated against α in `tables`, and `half_rho_a` = ½ρA (kg/m),
+///
+/// ```text
+/// q = ½ρA V²,   F_d = q C_D(α),   F_l = q C_L(α)
+/// ```
+/// Both evaluations direct these forces the same way (drag against the section flow, lift
+/// perpendicular to it in the section plane on the side opposite v_n, the side the water
+/// pushes the plate): [`section_loads`] on the chord and the normal, [`body_force`] in body
+/// axes.
+#[inline(always)]
+pub(super) fn lift_and_drag<L: Lane>(
+    speed2: L,
+    alpha_rad: L,
+    tables: L::Tables<'_>,
+    half_rho_a: L,
+) -> LiftDrag<L> {
+    let (cd, cl) = L::coefficients(tables, alpha_rad);
+    let q = half_rho_a * speed2;
+    LiftDrag {
+        speed_m_s: speed2.sqrt(),
+        cd,
+        cl,
+        drag_n: q * cd,
+        lift_n: q * cl,
+    }
+}
+
 /// The loads of one section (lane by lane): its speed and the lift and drag magnitudes, and the
 /// force's components on the chord and the normal.
 #[derive(Debug, Clone, Copy)]
@@ -120,21 +167,17 @@ pub(super) struct SectionLoads<L> {
     pub(super) fn_: L,
 }
 
-/// Lift and drag of a flat plate in the section flow v_p = v_c ĉ + v_n n̂ (m/s; ĉ the chord,
-/// n̂ = ĥ × ĉ the normal, with the hinge ĥ an orthonormal basis), angle of attack
-/// α = [`angle_of_attack`]`(v_c, v_n)`, each lane's (C_D, C_L) tabulated against α in
-/// `tables`, and `half_rho_a` = ½ρA (kg/m):
+/// [`lift_and_drag`] directed in the section flow v_p = v_c ĉ + v_n n̂ (m/s; ĉ the chord,
+/// n̂ = ĥ × ĉ the normal, with the hinge ĥ an orthonormal basis), with
+/// α = [`angle_of_attack`]`(v_c, v_n)`:
 ///
 /// ```text
-/// V² = v_c² + v_n²,  q = ½ρA V²
-/// F_d = q C_D(α),  F_l = q C_L(α)                                     paper eq. (2)
+/// V² = v_c² + v_n²
 /// F = -F_d v̂_p + F_l l̂,  l̂ = σ (v_c n̂ - v_n ĉ) / V,  σ = -1 if v_c v_n > 0, else 1
 /// F = f_c ĉ + f_n n̂,  f_c = -½ρAV (C_D v_c + σ C_L v_n),  f_n = ½ρAV (σ C_L v_c - C_D v_n)
 /// ```
-/// Drag is anti-parallel to the section flow; lift perpendicular to it in the section plane,
-/// on the side opposite v_n (the side the water pushes the plate). F_d v_c / V = ½ρA V C_D v_c:
-/// the speed multiplies instead of dividing, so there is no branch for a still plate: V = 0
-/// makes every load zero (C_D and C_L are finite at any α).
+/// F_d v_c / V = ½ρA V C_D v_c: the speed multiplies instead of dividing, so there is no
+/// branch for a still plate: V = 0 makes every load zero (C_D and C_L are finite at any α).
 #[inline(always)]
 pub(super) fn section_loads<L: Lane>(
     vc: L,
@@ -143,17 +186,39 @@ pub(super) fn section_loads<L: Lane>(
     tables: L::Tables<'_>,
     half_rho_a: L,
 ) -> SectionLoads<L> {
-    let speed2 = vc * vc + vn * vn;
-    let speed = speed2.sqrt();
-    let (cd, cl) = L::coefficients(tables, alpha_rad);
-    let q = half_rho_a * speed2;
-    let scl = L::where_positive(vc * vn, -cl, cl);
-    let k = half_rho_a * speed;
+    let m = lift_and_drag(vc * vc + vn * vn, alpha_rad, tables, half_rho_a);
+    let scl = L::where_positive(vc * vn, -m.cl, m.cl);
+    let k = half_rho_a * m.speed_m_s;
     SectionLoads {
-        speed_m_s: speed,
-        drag_n: q * cd,
-        lift_n: q * cl,
-        fc: -k * (cd * vc + scl * vn),
-        fn_: k * (scl * vc - cd * vn),
+        speed_m_s: m.speed_m_s,
+        drag_n: m.drag_n,
+        lift_n: m.lift_n,
+        fc: -k * (m.cd * vc + scl * vn),
+        fn_: k * (scl * vc - m.cd * vn),
     }
+}
+
+/// [`lift_and_drag`] (with V > 0) directed in body axes, for any hinge ĥ: the section flow
+/// v_p ⟂ ĥ ({b}, m/s), the plate normal `normal` = ĥ × c for the turned chord c, and the flow's
+/// normal component v_n = v_p·(ĥ × c),
+///
+/// ```text
+/// F = -F_d v̂_p + F_l l̂,   l̂ = ±ĥ × v̂_p, the sign that makes l̂·(ĥ × c) v_n ≤ 0
+/// ```
+/// the force of [`section_loads`] written on body axes (so that the chord need not lie in the
+/// section plane): the same law, summed otherwise, which keeps the bits of the shipped
+/// results that take it.
+#[inline(always)]
+pub(super) fn body_force(
+    hinge: &Vector3<f64>,
+    normal: &Vector3<f64>,
+    v_p: &Vector3<f64>,
+    vn: f64,
+    m: &LiftDrag<f64>,
+) -> Vector3<f64> {
+    let dir = v_p / m.speed_m_s;
+    let l_raw = hinge.cross(&dir);
+    let side = l_raw.dot(normal) * vn;
+    let l_hat = if side > 0.0 { -l_raw } else { l_raw };
+    -m.drag_n * dir + m.lift_n * l_hat
 }

@@ -118,8 +118,7 @@ impl HingeRotation {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SurfacePose {
     pub(super) delta: Turn,
-    // The section's orthonormal basis with ĥ: the chord ĉ (R(ĥ, δ) x̂_b, projected on the
-    // section plane when the hinge is not normal to body x) and the normal n̂ = ĥ × ĉ.
+    // The chord ĉ = R(ĥ, δ) x̂_b and the normal n̂ = ĥ × ĉ.
     pub(super) chord: Vector3<f64>,
     pub(super) normal: Vector3<f64>,
     // None when the arm turns with the flow (CpArm::FlowAngleEq9): found per evaluation.
@@ -195,13 +194,6 @@ impl ControlSurface {
     /// `sin_cos = ControlSurface::sin_cos(delta_rad)`: chord ĉ = R(ĥ, δ) x̂_b, normal
     /// n̂ = ĥ × ĉ and, unless it follows the flow, the centre of pressure. These depend on δ
     /// alone, so a vehicle computes them once per step while the deflection is held.
-    ///
-    /// A hinge not normal to body x leaves the turned chord out of the section plane (normal
-    /// to ĥ); the pose then holds its projection on the plane, normalised,
-    /// ĉ = (c - ĥ(ĥ·c)) / |c - ĥ(ĥ·c)| with c = R(ĥ, δ) x̂_b, so that ĥ, ĉ, n̂ stay orthonormal
-    /// and the general evaluation can resolve the flow on them. The projection keeps the angle
-    /// of attack: v_p·c = v_p·(c - ĥ(ĥ·c)) for v_p ⟂ ĥ, and |ĥ × c| = |c - ĥ(ĥ·c)|, so both
-    /// components of the flow scale alike.
     #[inline]
     pub(crate) fn pose(&self, delta_rad: f64, (sin, cos): (f64, f64)) -> SurfacePose {
         let delta = Turn {
@@ -209,31 +201,24 @@ impl ControlSurface {
             sin,
             cos,
         };
-        let h = self.hinge.into_inner();
         // The one sin_cos of δ serves the chord and (CpArm::Deflection) the lever arm.
-        let turned = self.turn.x_axis(delta);
+        let chord = self.turn.x_axis(delta);
+        let normal = self.hinge.into_inner().cross(&chord);
         let r_cp = if self.arm_m == Vector3::zeros() {
             Some(self.r_hinge_m)
         } else {
             match self.arm_rotation {
                 CpArm::Deflection => {
-                    Some(self.r_hinge_m + self.turn.rotate(delta, &turned, &self.arm_m))
+                    Some(self.r_hinge_m + self.turn.rotate(delta, &chord, &self.arm_m))
                 }
                 CpArm::FlowAngleEq9 => None,
             }
         };
-        let in_plane = self.hinge.x == 0.0;
-        let chord = if in_plane {
-            turned
-        } else {
-            (turned - h * h.dot(&turned)).normalize()
-        };
-        let normal = h.cross(&chord);
         // With the hinge normal to body x the chord stays in the section plane, and the flow
         // can be resolved on (ĉ, n̂) directly (see `section_flow`); the arm must not follow
         // the flow.
         let plane = match r_cp {
-            Some(r) if in_plane => {
+            Some(r) if self.hinge.x == 0.0 => {
                 let flow = match self.rotational_flow {
                     RotationalFlow::Included => {
                         (self.r_cp_m.cross(&chord), self.r_cp_m.cross(&normal))

@@ -1,6 +1,6 @@
 //! The control surface's unit tests: the paper's planar equations, the hinge rotation against
-//! nalgebra's to the bit, the in-plane path against the general one, the general path against
-//! the step-by-step definition, and the signs of lift, drag and the arm.
+//! nalgebra's to the bit, the in-plane path against the general one, the kernel's pair lanes
+//! against its scalar, and the signs of lift, drag and the arm.
 
 use super::*;
 use crate::math::Extrapolation;
@@ -8,59 +8,11 @@ use approx::assert_relative_eq;
 use nalgebra::Rotation3;
 use proptest::prelude::*;
 use std::path::Path;
+use wide::f64x2;
 
-/// The general path with nalgebra's axis-angle rotations in place of the precomputed hinge
-/// rotation: the reference the fast path must match to the bit. It takes the angle of attack,
-/// lift and drag from the same kernel as the fast path (the kernel is checked against the
-/// definition below and the paper's equations): this reference is about the rotations.
+/// The surface evaluated with nalgebra's axis-angle rotations, as written before the hinge
+/// rotation was precomputed: the reference the fast path must match to the bit.
 fn loads_with_nalgebra(
-    s: &ControlSurface,
-    delta_rad: f64,
-    v_b: &Vector3<f64>,
-    omega_b: &Vector3<f64>,
-    rho: f64,
-) -> SurfaceLoads {
-    let h = s.hinge.into_inner();
-    let mut v = *v_b;
-    if s.rotational_flow() {
-        v += omega_b.cross(&(s.r_hinge_m + s.arm_m));
-    }
-    let v_p = v - h * h.dot(&v);
-    let turned = Rotation3::from_axis_angle(&s.hinge, delta_rad) * Vector3::x();
-    let chord = if h.x == 0.0 {
-        turned
-    } else {
-        (turned - h * h.dot(&turned)).normalize()
-    };
-    let normal = h.cross(&chord);
-    let (vc, vn) = (v_p.dot(&chord), v_p.dot(&normal));
-    let alpha = kernel::angle_of_attack(vc, vn);
-    let l = kernel::section_loads(vc, vn, alpha, &s.cd_cl, 0.5 * rho * s.area_m2);
-    let f = chord * l.fc + normal * l.fn_;
-    let r_cp = if s.arm_m == Vector3::zeros() {
-        s.r_hinge_m
-    } else {
-        let phi = match s.arm_rotation {
-            CpArm::Deflection => delta_rad,
-            CpArm::FlowAngleEq9 => v_p.dot(&Vector3::x().cross(&h)).atan2(v_p.x),
-        };
-        s.r_hinge_m + Rotation3::from_axis_angle(&s.hinge, phi) * s.arm_m
-    };
-    let m = r_cp.cross(&f);
-    SurfaceLoads {
-        speed_m_s: l.speed_m_s,
-        alpha_rad: alpha,
-        drag_n: l.drag_n,
-        lift_n: l.lift_n,
-        wrench: Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z),
-    }
-}
-
-/// The loads as the type's documentation defines them, step by step in body coordinates, with
-/// nalgebra's rotations and the table itself (not its column pair): drag along -v̂_p, lift along
-/// ±ĥ × v̂_p, the angle of attack from the turned chord c = R(ĥ, δ) x̂_b and ĥ × c as they are
-/// (not projected on the section plane, which scales both components alike).
-fn loads_by_definition(
     s: &ControlSurface,
     delta_rad: f64,
     v_b: &Vector3<f64>,
@@ -82,7 +34,9 @@ fn loads_by_definition(
     let chord = Rotation3::from_axis_angle(&s.hinge, delta_rad) * Vector3::x();
     let normal = h.cross(&chord);
     let (vc, vn) = (v_p.dot(&chord), v_p.dot(&normal));
-    let alpha = vn.abs().atan2(vc.abs());
+    // The same arctangent as the fast path (checked against the C library's in
+    // math::angle): this reference is about the rotations.
+    let alpha = crate::math::atan2_first_quadrant(vn.abs(), vc.abs());
     let c = s.coefficients.locate(alpha);
     let q = 0.5 * rho * s.area_m2 * speed2;
     let (cl_col, cd_col) = s.coefficient_columns();
@@ -219,43 +173,28 @@ fn in_plane_evaluation_agrees_near_zero_angle_of_attack() {
 
 proptest! {
     #[test]
-    fn general_evaluation_matches_the_definition(
-        hinge in prop::array::uniform3(-1.0f64..1.0),
-        in_plane in any::<bool>(),
-        arm in prop::array::uniform3(-0.1f64..0.1),
-        r_hinge in prop::array::uniform3(-0.5f64..0.5),
-        v in prop::array::uniform3(-3.0f64..3.0),
-        w in prop::array::uniform3(-1.0f64..1.0),
-        delta in prop_oneof![Just(0.0), -1.0f64..1.0],
-        flow_angle in any::<bool>(),
-        rotational_flow in any::<bool>(),
+    fn the_kernel_in_pair_lanes_gives_the_scalar_bits(
+        vc in prop::array::uniform2(prop_oneof![Just(0.0), Just(-0.0), -3.0f64..3.0]),
+        vn in prop::array::uniform2(prop_oneof![Just(0.0), Just(-0.0), -3.0f64..3.0]),
+        half_rho_a in prop::array::uniform2(0.1f64..20.0),
     ) {
-        // Any hinge not along body x (oblique, or normal to body x), either arm rotation: the
-        // kernel on the projected flow gives the loads of the step-by-step definition.
-        let mut h = Vector3::from(hinge);
-        if in_plane {
-            h.x = 0.0;
+        // Zeros of either sign and flows in every quadrant, through two different tables:
+        // each lane of the f64x2 kernel is the f64 kernel of that lane, bit for bit.
+        let (a, b) = (table().pair(1, 0), flat_table().pair(1, 0));
+        let two = |x: [f64; 2]| f64x2::from(x);
+        let alpha = kernel::angle_of_attack(two(vc), two(vn));
+        let pair = kernel::section_loads(two(vc), two(vn), alpha, [&a, &b], two(half_rho_a));
+        let bits = |x: f64x2| x.to_array().map(f64::to_bits);
+        for (l, t) in [(0, &a), (1, &b)] {
+            let alpha_l = kernel::angle_of_attack(vc[l], vn[l]);
+            let one = kernel::section_loads(vc[l], vn[l], alpha_l, t, half_rho_a[l]);
+            prop_assert_eq!(bits(alpha)[l], alpha_l.to_bits());
+            prop_assert_eq!(bits(pair.speed_m_s)[l], one.speed_m_s.to_bits());
+            prop_assert_eq!(bits(pair.drag_n)[l], one.drag_n.to_bits());
+            prop_assert_eq!(bits(pair.lift_n)[l], one.lift_n.to_bits());
+            prop_assert_eq!(bits(pair.fc)[l], one.fc.to_bits());
+            prop_assert_eq!(bits(pair.fn_)[l], one.fn_.to_bits());
         }
-        prop_assume!(h.norm() > 0.1 && h.normalize().x.abs() < 0.99);
-        let rotation = if flow_angle { CpArm::FlowAngleEq9 } else { CpArm::Deflection };
-        let s = plate(SurfaceKind::Rudder, 0.01, Vector3::zeros(), h, flow(rotational_flow))
-            .with_arm(Vector3::from(r_hinge), Vector3::from(arm), rotation);
-        let (v, w) = (Vector3::from(v), Vector3::from(w));
-        let got = s.loads(delta, &v, &w, 1000.0);
-        let want = loads_by_definition(&s, delta, &v, &w, 1000.0);
-        // Each differs from the exact value by a few rounding errors (2.2e-16 relative) of the
-        // largest term: V² summed over two components or three, F assembled on ĉ, n̂ or on
-        // v̂_p, l̂, α from the projected chord or the turned one, two arctangents within
-        // 2 units in the last place. 1e-13 of the largest load leaves a wide margin for that.
-        let scale = want.wrench.abs().max().max(1e-9);
-        prop_assert!((got.wrench - want.wrench).abs().max() <= 1e-13 * scale,
-            "{:?} vs {:?}", got.wrench, want.wrench);
-        prop_assert!((got.alpha_rad - want.alpha_rad).abs() <= 1e-13);
-        prop_assert!((got.speed_m_s - want.speed_m_s).abs() <= 1e-13 * want.speed_m_s);
-        // Lift and drag to the size of the load, as in the in-plane test above.
-        let load = want.drag_n.abs().max(want.lift_n.abs()).max(1e-9);
-        prop_assert!((got.drag_n - want.drag_n).abs() <= 1e-12 * load);
-        prop_assert!((got.lift_n - want.lift_n).abs() <= 1e-12 * load);
     }
 }
 
@@ -332,6 +271,21 @@ fn table() -> Table {
         .collect();
     Table::from_columns(
         Path::new("t"),
+        "alpha_rad",
+        alpha,
+        vec![("cl".into(), cl), ("cd".into(), cd)],
+        Extrapolation::Clamp,
+    )
+    .unwrap()
+}
+
+/// Another table: C_L = sin 2α, C_D = 0.05 + sin² α, on a coarser grid.
+fn flat_table() -> Table {
+    let alpha: Vec<f64> = (0..=18).map(|d| (5.0 * d as f64).to_radians()).collect();
+    let cl = alpha.iter().map(|a| (2.0 * a).sin()).collect();
+    let cd = alpha.iter().map(|a| 0.05 + a.sin() * a.sin()).collect();
+    Table::from_columns(
+        Path::new("flat"),
         "alpha_rad",
         alpha,
         vec![("cl".into(), cl), ("cd".into(), cd)],
