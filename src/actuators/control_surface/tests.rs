@@ -200,8 +200,9 @@ proptest! {
 
 #[test]
 fn a_still_plate_takes_no_loads_on_the_general_path() {
-    // The general path has no branch for V = 0 either (the kernel needs none): zero loads for
-    // an oblique hinge and for an arm that follows the flow, also where V² underflows.
+    // The general path divides by V (v̂_p = v_p / V) and returns early for V² = 0: zero loads,
+    // never NaN, for an oblique hinge and for an arm that follows the flow, also where the
+    // components are tiny or V² underflows.
     let oblique = plate(
         SurfaceKind::Rudder,
         0.01,
