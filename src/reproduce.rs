@@ -180,7 +180,10 @@ fn run_one(data: &Path, rel: &str, dir: &Path, published: bool) -> Result<Vec<Ca
     let sc = Scenario::load(&data.join("scenarios").join(rel), &overrides)?;
     sc.run(dir)?;
     plot_dir(dir)?;
-    sc.simulate_all().into_iter().collect()
+    sc.simulate_all()
+        .into_iter()
+        .map(|r| r.map_err(Error::from))
+        .collect()
 }
 
 /// Runs everything into `out` (`out/icinco2019/<scenario>/`, `out/corrected/<scenario>/`, each

@@ -1,10 +1,9 @@
 //! `acutus check`: validate a file and print what a designer wants to see at a glance.
 
 use super::CliError;
-use crate::config::{Overrides, Source, load_vehicle};
+use crate::config::{Overrides, Source, VehicleFile, load_vehicle_file};
 use crate::rigid_body::Coriolis;
 use crate::scenario::Scenario;
-use crate::vehicle::Vehicle;
 use nalgebra::{Matrix6, SymmetricEigen, Vector3};
 use std::io::Write;
 use std::path::Path;
@@ -39,9 +38,9 @@ pub(super) fn check(
             s.decimation()
         )?;
         writeln!(out, "  vehicle {}", sc.vehicle_path().display())?;
-        describe_vehicle(sc.vehicle(), out)?;
+        describe_vehicle(sc.vehicle_file(), out)?;
     } else {
-        let v = load_vehicle(path)?;
+        let v = load_vehicle_file(path)?;
         writeln!(out, "{}: valid vehicle", path.display())?;
         describe_vehicle(&v, out)?;
     }
@@ -52,7 +51,8 @@ fn v3(v: &Vector3<f64>) -> String {
     format!("[{:.4}, {:.4}, {:.4}]", v.x, v.y, v.z)
 }
 
-fn describe_vehicle(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
+fn describe_vehicle(file: &VehicleFile, out: &mut dyn Write) -> Result<(), CliError> {
+    let v = file.vehicle();
     let hull = v.hull();
     let rb = hull.rigid_body();
     let rs = hull.restoring();
@@ -155,11 +155,12 @@ fn describe_vehicle(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
             t.table().source().display()
         )?;
     }
-    describe_aerial(v, out)
+    describe_aerial(file, out)
 }
 
 /// The aerial part: the body in air, each rotor, what hover asks of the rotors, the autopilot.
-fn describe_aerial(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
+fn describe_aerial(file: &VehicleFile, out: &mut dyn Write) -> Result<(), CliError> {
+    let v = file.vehicle();
     let air = v.aerial().hull();
     let rb = air.rigid_body();
     let w = air.restoring().weight_n();
@@ -268,7 +269,7 @@ fn describe_aerial(v: &Vehicle, out: &mut dyn Write) -> Result<(), CliError> {
             )?;
         }
     }
-    match v.autopilot() {
+    match file.autopilot() {
         None => writeln!(
             out,
             "  autopilot: none (hover and flight scenarios need one)"

@@ -186,6 +186,12 @@ impl From<crate::config::ConfigError> for CliError {
     }
 }
 
+impl From<crate::scenario::RunError> for CliError {
+    fn from(e: crate::scenario::RunError) -> Self {
+        CliError::Acutus(e.into())
+    }
+}
+
 impl From<std::io::Error> for CliError {
     fn from(e: std::io::Error) -> Self {
         if e.kind() == std::io::ErrorKind::BrokenPipe {

@@ -28,7 +28,8 @@ pub use table_file::{XColumn, load_table, read_table};
 pub(crate) use vehicle::positive;
 pub use vehicle::{
     AddedMassConfig, AerialConfig, DampingConfig, EnvironmentConfig, MediumRule, RestoringConfig,
-    RigidBodyConfig, SurfaceBehaviour, TransitionConfig, VehicleConfig, load_vehicle,
+    RigidBodyConfig, SurfaceBehaviour, TransitionConfig, VehicleConfig, VehicleFile, load_vehicle,
+    load_vehicle_file,
 };
 
 /// Whether `name` can be used as a file name and a CSV column stem: non-empty, ASCII letters,

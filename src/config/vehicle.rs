@@ -6,6 +6,7 @@ use super::actuators::{
     build_thrusters,
 };
 use super::{ConfigError, Source, SquareMatrix};
+use crate::control::Autopilot;
 use crate::hydro::RestoringParams;
 use crate::hydro::{AddedMass, Damping, Restoring};
 use crate::rigid_body::Coriolis;
@@ -308,6 +309,12 @@ impl VehicleConfig {
 
     /// Validates every constraint and builds the runtime vehicle.
     pub fn build(&self, src: &Source) -> Result<Vehicle, ConfigError> {
+        self.build_file(src).map(VehicleFile::into_vehicle)
+    }
+
+    /// Validates every constraint and builds the vehicle with its flight controller and
+    /// transition settings.
+    pub fn build_file(&self, src: &Source) -> Result<VehicleFile, ConfigError> {
         let env = &self.environment;
         positive(src, "environment.gravity_m_s2", env.gravity_m_s2)?;
         positive(
@@ -498,12 +505,15 @@ impl VehicleConfig {
                 ));
             }
         };
-        Ok(Vehicle::new(name, environment, hull)
+        let vehicle = Vehicle::new(name, environment, hull)
             .with_actuators(surfaces, thrusters)
             .with_aerial(aerial)
-            .with_autopilot(autopilot)
-            .with_transition(t)
-            .with_immersion(immersion))
+            .with_immersion(immersion);
+        Ok(VehicleFile {
+            vehicle,
+            autopilot,
+            transition: t,
+        })
     }
 
     fn build_aerial(
@@ -640,6 +650,67 @@ pub(crate) fn non_negative(src: &Source, key: &str, v: f64) -> Result<(), Config
 
 /// Loads and validates a vehicle file in one call.
 pub fn load_vehicle(path: &Path) -> Result<Vehicle, ConfigError> {
+    load_vehicle_file(path).map(VehicleFile::into_vehicle)
+}
+
+/// Reads and validates a vehicle file ([`load_vehicle`]) with what it gives besides the
+/// vehicle's physics: the flight controller and the transition settings.
+pub fn load_vehicle_file(path: &Path) -> Result<VehicleFile, ConfigError> {
     let (cfg, src) = VehicleConfig::load(path)?;
-    cfg.build(&src)
+    cfg.build_file(&src)
+}
+
+/// A validated vehicle file: the vehicle (its physics, [`Vehicle`]), the flight controller of
+/// its `[aerial.autopilot]` and the arms and surface behaviour of its `[transition]`, which
+/// the scenarios read when they are validated.
+#[derive(Debug, Clone)]
+pub struct VehicleFile {
+    vehicle: Vehicle,
+    autopilot: Option<Autopilot>,
+    transition: TransitionConfig,
+}
+
+impl VehicleFile {
+    /// The vehicle.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// The vehicle alone.
+    pub fn into_vehicle(self) -> Vehicle {
+        self.vehicle
+    }
+
+    /// The flight controller, if the file configures one.
+    pub fn autopilot(&self) -> Option<&Autopilot> {
+        self.autopilot.as_ref()
+    }
+
+    /// The arm times, surface behaviour and switch dwell.
+    pub fn transition(&self) -> &TransitionConfig {
+        &self.transition
+    }
+
+    /// Sets (or removes) the flight controller.
+    pub fn with_autopilot(mut self, autopilot: Option<Autopilot>) -> Self {
+        self.autopilot = autopilot;
+        self
+    }
+
+    /// Sets the transition settings.
+    pub fn with_transition(mut self, transition: TransitionConfig) -> Self {
+        self.transition = transition;
+        self
+    }
+}
+
+impl From<Vehicle> for VehicleFile {
+    /// A vehicle built in code: no flight controller, the default transition settings.
+    fn from(vehicle: Vehicle) -> Self {
+        Self {
+            vehicle,
+            autopilot: None,
+            transition: TransitionConfig::default(),
+        }
+    }
 }

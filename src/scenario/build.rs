@@ -15,7 +15,7 @@ use super::{Case, Plan, RunSettings, Scenario};
 use crate::config::{
     CommonConfig, ConfigError, FlightConfig, HoverConfig, InitialConfig, Overrides, PitchConfig,
     ScenarioConfig, ScheduleConfig, SignalConfig, Source, TurningCircleConfig, VehicleConfig,
-    ZigzagConfig,
+    VehicleFile, ZigzagConfig,
 };
 use crate::control::Autopilot;
 use crate::math::EulerZyx;
@@ -33,7 +33,7 @@ pub(super) fn load(path: &Path, overrides: &Overrides) -> Result<Scenario, Confi
 pub(super) fn from_source(
     src: &Source,
     overrides: &Overrides,
-    vehicle: Option<Vehicle>,
+    vehicle: Option<VehicleFile>,
 ) -> Result<Scenario, ConfigError> {
     let cfg = ScenarioConfig::parse(src)?;
     if let Some(dt) = overrides.dt_s
@@ -55,12 +55,12 @@ fn from_config(
     cfg: &ScenarioConfig,
     src: &Source,
     overrides: &Overrides,
-    given: Option<Vehicle>,
+    given: Option<VehicleFile>,
 ) -> Result<Scenario, ConfigError> {
     let common = cfg.common();
     let settings = run_settings(common, overrides, src)?;
     let euler = initial_attitude(&common.initial, src)?;
-    let (vehicle_path, vehicle) = vehicle(common, overrides, given, src)?;
+    let (vehicle_path, file) = vehicle(common, overrides, given, src)?;
     let ini = &common.initial;
     let mut initial = State::at_rest(Vector3::from(ini.position_m), euler);
     initial.v_b_m_s = Vector3::from(ini.velocity_m_s);
@@ -68,7 +68,8 @@ fn from_config(
     let name = scenario_name(common, src)?;
     let ctx = Ctx {
         src,
-        vehicle: &vehicle,
+        vehicle: file.vehicle(),
+        file: &file,
         vehicle_path: &vehicle_path,
         settings: &settings,
         name: &name,
@@ -88,7 +89,7 @@ fn from_config(
         name,
         kind: cfg.kind(),
         vehicle_path,
-        vehicle,
+        vehicle: file,
         settings,
         initial,
         cases,
@@ -136,9 +137,9 @@ fn initial_attitude(ini: &InitialConfig, src: &Source) -> Result<EulerZyx, Confi
 fn vehicle(
     c: &CommonConfig,
     overrides: &Overrides,
-    given: Option<Vehicle>,
+    given: Option<VehicleFile>,
     src: &Source,
-) -> Result<(PathBuf, Vehicle), ConfigError> {
+) -> Result<(PathBuf, VehicleFile), ConfigError> {
     let path = match (&overrides.vehicle, &c.vehicle, &overrides.default_vehicle) {
         (Some(p), _, _) => p.clone(),
         (None, Some(v), _) => src.resolve(v),
@@ -167,8 +168,7 @@ fn vehicle(
         ));
     }
     let (vcfg, vsrc) = VehicleConfig::load(&path)?;
-    let vehicle = vcfg.build(&vsrc)?;
-    Ok((path, vehicle))
+    Ok((path, vcfg.build_file(&vsrc)?))
 }
 
 /// The scenario's name (default: the file stem), safe as a file name and short enough.
@@ -196,6 +196,8 @@ struct Ctx<'a> {
     /// The scenario file, for messages.
     src: &'a Source,
     vehicle: &'a Vehicle,
+    /// The vehicle file: the vehicle with its flight controller and transition settings.
+    file: &'a VehicleFile,
     vehicle_path: &'a Path,
     settings: &'a RunSettings,
     /// The scenario's name.

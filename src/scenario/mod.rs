@@ -31,8 +31,7 @@ pub use settings::{RunSettings, SettingsError};
 pub use signal::{Breakpoints, Signal};
 pub use transition::{ArmMotion, Arms, Phase, PhaseKind, Transition, Until};
 
-use crate::Error;
-use crate::config::{ConfigError, Overrides, ScenarioKind, Source};
+use crate::config::{ConfigError, Overrides, ScenarioKind, Source, VehicleFile};
 use crate::integrator::Method;
 use crate::output::{CsvRecorder, OutputError, schema, write_json};
 use crate::vehicle::{State, StateVector, Vehicle};
@@ -90,7 +89,7 @@ pub struct Scenario {
     name: String,
     kind: ScenarioKind,
     vehicle_path: PathBuf,
-    vehicle: Vehicle,
+    vehicle: VehicleFile,
     settings: RunSettings,
     initial: State,
     cases: Vec<Case>,
@@ -155,9 +154,9 @@ impl Scenario {
     pub fn from_source_with_vehicle(
         src: &Source,
         overrides: &Overrides,
-        vehicle: Vehicle,
+        vehicle: impl Into<VehicleFile>,
     ) -> Result<Self, ConfigError> {
-        build::from_source(src, overrides, Some(vehicle))
+        build::from_source(src, overrides, Some(vehicle.into()))
     }
 
     /// Name (output directory, and the stem of single-case CSVs).
@@ -177,6 +176,12 @@ impl Scenario {
 
     /// The vehicle.
     pub fn vehicle(&self) -> &Vehicle {
+        self.vehicle.vehicle()
+    }
+
+    /// The vehicle file the scenario was validated with: the vehicle with its flight controller
+    /// and transition settings.
+    pub fn vehicle_file(&self) -> &VehicleFile {
         &self.vehicle
     }
 
@@ -215,7 +220,7 @@ impl Scenario {
     }
 
     /// Runs every case without writing files, in parallel, results in input order.
-    pub fn simulate_all(&self) -> Vec<Result<CaseResult, Error>> {
+    pub fn simulate_all(&self) -> Vec<Result<CaseResult, RunError>> {
         self.cases
             .par_iter()
             .map(|c| self.run_case(c, None))
@@ -226,7 +231,7 @@ impl Scenario {
     /// `DIR/summary.json`, each under a temporary name until complete. On divergence the
     /// partial series is kept as `DIR/<case>.diverged.csv`, no summary is written, and the first
     /// error in case order is returned.
-    pub fn run(&self, out_dir: &Path) -> Result<Value, Error> {
+    pub fn run(&self, out_dir: &Path) -> Result<Value, RunError> {
         self.run_with_progress(out_dir, &|_| {})
     }
 
@@ -241,10 +246,10 @@ impl Scenario {
         &self,
         out_dir: &Path,
         progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Value, Error> {
+    ) -> Result<Value, RunError> {
         std::fs::create_dir_all(out_dir)
             .map_err(|e| OutputError::io(out_dir, "create directory", e))?;
-        let results: Vec<Result<CaseResult, Error>> = self
+        let results: Vec<Result<CaseResult, RunError>> = self
             .cases
             .par_iter()
             .map(|c| self.run_case_with_progress(c, Some(out_dir), progress))
@@ -277,7 +282,7 @@ impl Scenario {
     }
 
     /// Runs one case; writes its CSV into `out_dir` when given.
-    pub fn run_case(&self, case: &Case, out_dir: Option<&Path>) -> Result<CaseResult, Error> {
+    pub fn run_case(&self, case: &Case, out_dir: Option<&Path>) -> Result<CaseResult, RunError> {
         self.run_case_with_progress(case, out_dir, &|_| {})
     }
 
@@ -286,7 +291,7 @@ impl Scenario {
         case: &Case,
         out_dir: Option<&Path>,
         progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<CaseResult, Error> {
+    ) -> Result<CaseResult, RunError> {
         let mut track = (
             TrackMetrics::default(),
             Progress {
@@ -349,21 +354,21 @@ impl Scenario {
         out_dir: Option<&Path>,
         driver: &mut D,
         track: &mut (TrackMetrics, Progress<'_>),
-    ) -> Result<RunOutcome, Error> {
+    ) -> Result<RunOutcome, RunError> {
         let x0 = self.initial.to_vector();
         let Some(dir) = out_dir else {
-            return simulate(&self.vehicle, &self.settings, &x0, driver, track).map_err(run_error);
+            return simulate(self.vehicle(), &self.settings, &x0, driver, track);
         };
-        let mut cols = actuator_columns(&self.vehicle);
+        let mut cols = actuator_columns(self.vehicle());
         cols.extend(driver.extra_columns());
         let dest = dir.join(format!("{name}.csv"));
         let mut rec = Recorder {
             csv: CsvRecorder::create(&dest, &cols)?,
             row: Vec::with_capacity(14 + cols.len()),
-            vehicle: &self.vehicle,
+            vehicle: self.vehicle(),
         };
         match simulate(
-            &self.vehicle,
+            self.vehicle(),
             &self.settings,
             &x0,
             driver,
@@ -378,7 +383,7 @@ impl Scenario {
                     .finish_as(&dir.join(format!("{name}.diverged.csv")))?;
                 Err(e.into())
             }
-            Err(RunError::Output(e)) => Err(e.into()),
+            Err(e) => Err(e),
         }
     }
 }
@@ -400,13 +405,6 @@ impl Observer for Progress<'_> {
             self.pending = 0;
         }
         Ok(())
-    }
-}
-
-fn run_error(e: RunError) -> Error {
-    match e {
-        RunError::Sim(e) => e.into(),
-        RunError::Output(e) => e.into(),
     }
 }
 

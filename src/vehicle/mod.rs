@@ -70,8 +70,6 @@ pub struct Vehicle {
     surfaces: Vec<ControlSurface>,
     thrusters: Vec<Thruster>,
     aerial: Aerial,
-    autopilot: Option<crate::control::Autopilot>,
-    transition: crate::config::TransitionConfig,
     immersion: Option<crate::hydro::Immersion>,
 }
 
@@ -94,8 +92,6 @@ impl Vehicle {
             surfaces: Vec::new(),
             thrusters: Vec::new(),
             aerial: Aerial::new(air, Vec::new()),
-            autopilot: None,
-            transition: crate::config::TransitionConfig::default(),
             immersion: None,
         }
     }
@@ -132,28 +128,6 @@ impl Vehicle {
             Medium::Blend => 1.0 - self.wetted(x).fraction,
             m => m.zeta(),
         }
-    }
-
-    /// Sets the arm times, surface behaviour and switch dwell.
-    pub fn with_transition(mut self, t: crate::config::TransitionConfig) -> Self {
-        self.transition = t;
-        self
-    }
-
-    /// The arm times, surface behaviour and switch dwell.
-    pub fn transition(&self) -> &crate::config::TransitionConfig {
-        &self.transition
-    }
-
-    /// Sets (or removes) the flight controller.
-    pub fn with_autopilot(mut self, autopilot: Option<crate::control::Autopilot>) -> Self {
-        self.autopilot = autopilot;
-        self
-    }
-
-    /// The flight controller, if the vehicle file configures one.
-    pub fn autopilot(&self) -> Option<&crate::control::Autopilot> {
-        self.autopilot.as_ref()
     }
 
     /// Sets the aerial model.

@@ -357,7 +357,9 @@ fn divergence_times(scenario: &Path, vehicle: Option<&Path>) -> (f64, f64) {
     };
     let sc = Scenario::load(scenario, &overrides).unwrap();
     match sc.run_case(&sc.cases()[0], None) {
-        Err(acutus::Error::Sim(SimError::Diverged { t_s, last_t_s, .. })) => (last_t_s, t_s),
+        Err(acutus::scenario::RunError::Sim(SimError::Diverged { t_s, last_t_s, .. })) => {
+            (last_t_s, t_s)
+        }
         other => panic!("expected divergence, got {other:?}"),
     }
 }

@@ -3,11 +3,12 @@
 //!
 //! ```text
 //! math → rigid_body, hydro, actuators → vehicle → integrator, stepping → control
-//!      → estimate → config → output → scenario → reproduce, fixtures → error → cli
+//!      → estimate → config → output → scenario → error → reproduce, fixtures → cli
 //! ```
 //!
 //! `output` (the CSV schema and recorder, the run reader, the figures) sits below `scenario`:
-//! the runner writes through it, and it names no scenario type. Unit tests (`#[cfg(test)]`
+//! the runner writes through it, and it names no scenario type. `error` joins every layer's
+//! error up to `scenario`; the jobs above it (`reproduce`, the CLI) return it. Unit tests (`#[cfg(test)]`
 //! modules and `tests.rs` files) may use any layer to build their fixtures.
 
 use std::collections::BTreeSet;
@@ -27,9 +28,9 @@ const LAYERS: &[(&str, u32)] = &[
     ("config", 6),
     ("output", 7),
     ("scenario", 8),
-    ("reproduce", 9),
-    ("fixtures", 9),
-    ("error", 10),
+    ("error", 9),
+    ("reproduce", 10),
+    ("fixtures", 10),
     ("cli", 11),
     ("lib", 12),
     ("main", 12),
@@ -71,8 +72,15 @@ fn without_test_items(text: &str) -> String {
     out
 }
 
-/// The top-level modules named in `text` as `crate::m` or inside `use crate::{m, ...}`.
+/// The top-level modules named in `text` as `crate::m` or inside `use crate::{m, ...}`, outside
+/// comments (a doc link to a higher layer is no dependency).
 fn named_modules(text: &str) -> BTreeSet<String> {
+    let code: String = text
+        .lines()
+        .map(|line| line.find("//").map_or(line, |i| &line[..i]))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let text = code.as_str();
     let mut found = BTreeSet::new();
     let word = |s: &str| -> String {
         s.chars()
@@ -148,7 +156,7 @@ fn library_code_uses_only_its_own_layer_and_below() {
 #[test]
 fn the_checker_sees_grouped_and_plain_paths_and_skips_tests() {
     let text = "use crate::{math::Table, vehicle};\nfn f() { crate::cli::run(); }\n\
-                #[cfg(test)]\nmod tests { use crate::scenario; }\n";
+                /// See [`crate::output`].\n#[cfg(test)]\nmod tests { use crate::scenario; }\n";
     let names = named_modules(&without_test_items(text));
     let want: BTreeSet<String> = ["math", "vehicle", "cli"].map(String::from).into();
     assert_eq!(names, want);

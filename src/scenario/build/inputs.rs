@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 impl Ctx<'_> {
     /// The vehicle's autopilot, which `hover` and `flight` need.
     pub(super) fn scenario_autopilot(&self) -> Result<&Autopilot, ConfigError> {
-        self.vehicle.autopilot().ok_or_else(|| {
+        self.file.autopilot().ok_or_else(|| {
             self.src.invalid(
                 "vehicle",
                 "a vehicle with an [aerial.autopilot] for a flight scenario",

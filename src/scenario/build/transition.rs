@@ -29,7 +29,7 @@ pub(super) fn transition(
         ));
     }
     if t.phase.iter().any(|p| p.kind == PhaseKindConfig::Flight)
-        && let Some(autopilot) = ctx.vehicle.autopilot()
+        && let Some(autopilot) = ctx.file.autopilot()
     {
         check_autopilot_period(ctx, autopilot)?;
     }
@@ -44,7 +44,7 @@ pub(super) fn transition(
     for (i, p) in t.phase.iter().enumerate() {
         phases.push(walk.phase(i, p)?);
     }
-    let vt = ctx.vehicle.transition();
+    let vt = ctx.file.transition();
     let rule = t.medium_rule.unwrap_or(vt.medium);
     if rule == MediumRule::Blend && ctx.vehicle.immersion().is_none() {
         return Err(src.invalid(
@@ -233,7 +233,7 @@ impl Walk<'_, '_> {
         self.arms_out = Some(extend);
         Ok(PhaseKind::Surface {
             arms,
-            behaviour: p.behaviour.unwrap_or(self.ctx.vehicle.transition().surface),
+            behaviour: p.behaviour.unwrap_or(self.ctx.file.transition().surface),
             level_on_exit: p.level_on_exit,
             surface_on_exit: p.surface_on_exit,
         })
@@ -243,7 +243,7 @@ impl Walk<'_, '_> {
     /// (defaults: altitude 0, level, the initial heading).
     fn flight(&mut self, i: usize, p: &PhaseConfig) -> Result<PhaseKind, ConfigError> {
         let ctx = self.ctx;
-        let Some(autopilot) = ctx.vehicle.autopilot() else {
+        let Some(autopilot) = ctx.file.autopilot() else {
             return Err(ctx.src.invalid(
                 &key(i, "kind"),
                 "a flight phase with a vehicle that has an [aerial.autopilot]",
