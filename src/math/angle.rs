@@ -203,7 +203,7 @@ mod tests {
         ]);
         for &(y0, x0) in &points {
             for &(y1, x1) in &points {
-                let pair = atan2_first_quadrant_pair(f64x2::new([y0, y1]), f64x2::new([x0, x1]));
+                let pair = atan2_first_quadrant_pair(f64x2::from([y0, y1]), f64x2::from([x0, x1]));
                 let [a, b] = pair.to_array();
                 assert_eq!(bits(a), bits(atan2_first_quadrant(y0, x0)), "({y0}, {x0})");
                 assert_eq!(bits(b), bits(atan2_first_quadrant(y1, x1)), "({y1}, {x1})");
@@ -220,7 +220,7 @@ mod tests {
         ) {
             let k = 2f64.powi(scale);
             let (y, x) = (y.map(|v| v * k), x.map(|v| v * k));
-            let pair = atan2_first_quadrant_pair(f64x2::new(y), f64x2::new(x)).to_array();
+            let pair = atan2_first_quadrant_pair(f64x2::from(y), f64x2::from(x)).to_array();
             for l in 0..2 {
                 prop_assert_eq!(bits(pair[l]), bits(atan2_first_quadrant(y[l], x[l])));
             }
