@@ -87,3 +87,9 @@ pub mod stepping;
 pub mod vehicle;
 
 pub use error::{Error, Result};
+
+/// The README's code, compiled and run as doc tests (run from the crate root, where its
+/// paths resolve).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

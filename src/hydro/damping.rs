@@ -247,7 +247,7 @@ impl Damping {
         if self.symmetric_diagonal {
             // Its own sum, apart from the one below that the sparse terms index: kept in
             // registers, where a sum in memory written in pieces of one width and read back
-            // in another makes the reads wait (7 % of the aerial step).
+            // in another makes the reads wait.
             let mut out = Vector6::zeros();
             self.diagonal.add_symmetric_to(&mut out, nu);
             return out;

@@ -65,7 +65,7 @@ impl Vehicle {
         let r_nb = rotation_from_wxyz(q);
         let nu = nu_of(x);
         let (v_b, omega_b) = split(&nu);
-        let mut tau = match p.held_wrench {
+        let mut tau = match p.constant_wrench {
             Some(w) => w,
             None => external_wrench(&r_nb, &p.wrench_b, &p.wrench_n),
         };
@@ -80,7 +80,7 @@ impl Vehicle {
                         flows,
                     );
                 }
-                if p.held_wrench.is_none() {
+                if p.constant_wrench.is_none() {
                     for (k, t) in self.thrusters.iter().enumerate() {
                         tau += p.thruster_wrench(t, k, x);
                     }

@@ -28,8 +28,9 @@ pub struct Inputs {
     /// [`IDX_CONTROL`]), computed by the controller from the same state: the solver integrates
     /// them with the body.
     pub control_dot: [f64; CONTROL_DIM],
-    /// Held at the surface while the arms move (the published model's behaviour): the rigid
-    /// body does not move (ṗ = 0, q̇ = 0, ν̇ = 0); actuator lags and controller states go on.
+    /// Frozen at the surface while the arms move (the published model's `surface = "hold"`):
+    /// the rigid body does not move (ṗ = 0, q̇ = 0, ν̇ = 0); actuator lags and controller
+    /// states go on.
     pub frozen: bool,
     /// Whether the rotors act: in air with the arms extended.
     pub rotors_on: bool,

@@ -35,7 +35,7 @@ pub(crate) struct Prepared {
     pub(crate) thruster_wrench: [Vector6<f64>; MAX_THRUSTERS],
     // Underwater (medium water only), the part of τ the state does not change, when there is
     // one: the body-frame external wrench plus every thruster's (none lagged, no NED wrench).
-    pub(crate) held_wrench: Option<Vector6<f64>>,
+    pub(crate) constant_wrench: Option<Vector6<f64>>,
     pub(crate) thrusters_v: [f64; MAX_THRUSTERS],
     pub(crate) rotors_rad_s: [f64; MAX_ROTORS],
     pub(crate) control_dot: [f64; CONTROL_DIM],
@@ -55,7 +55,7 @@ impl Prepared {
             surfaces: None,
             pairs: None,
             thruster_wrench: [Vector6::zeros(); MAX_THRUSTERS],
-            held_wrench: None,
+            constant_wrench: None,
             thrusters_v: [0.0; MAX_THRUSTERS],
             rotors_rad_s: [0.0; MAX_ROTORS],
             control_dot: [0.0; CONTROL_DIM],
@@ -125,10 +125,10 @@ impl Prepared {
                 }
             }
         }
-        let held = u.medium == Medium::Water
+        let constant = u.medium == Medium::Water
             && u.wrench_n == Vector6::zeros()
             && v.thrusters.iter().all(|t| t.time_constant_s() <= 0.0);
-        self.held_wrench = held.then(|| {
+        self.constant_wrench = constant.then(|| {
             let thrusters = &self.thruster_wrench[..v.thrusters.len()];
             thrusters.iter().fold(u.wrench_b, |sum, w| sum + w)
         });

@@ -265,7 +265,7 @@ fn segment_index(xs: &[f64], uniform: Option<(f64, f64)>, x: f64) -> usize {
             // would: the same index as `f.floor().max(0.0)` without the call to `floor` (a
             // libm call on x86-64 without SSE4.1). The min keeps the last segment, which is at
             // most u32::MAX (checked at construction), so saturating there changes nothing. A
-            // u32 takes half the instructions of a usize, whose saturating conversion needs
+            // u32 conversion is one unsigned conversion, where a usize's saturating one needs
             // two signed ones.
             ((f as u32) as usize).min(n - 2)
         }
