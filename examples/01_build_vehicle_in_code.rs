@@ -8,7 +8,7 @@
 
 use acutus::actuators::{
     ControlSurface, ControlSurfaceParams, CpArm, RotationalFlow, SurfaceCoefficients, SurfaceKind,
-    Thruster,
+    Thruster, ThrusterParams,
 };
 use acutus::hydro::RestoringParams;
 use acutus::hydro::{AddedMass, Damping, Restoring};
@@ -110,15 +110,16 @@ pub fn vehicle() -> Vehicle {
         Extrapolation::Clamp,
     )
     .expect("valid table");
-    let thruster = Thruster::new(
-        "main",
-        Vector3::new(-0.65, 0.0, 0.0),
-        Unit::new_normalize(Vector3::x()),
-        thrust,
-        (0, 1),
-        16.0,
-        0.0,
-    );
+    let thruster = Thruster::new(ThrusterParams {
+        name: "main".into(),
+        r_m: Vector3::new(-0.65, 0.0, 0.0),
+        axis: Unit::new_normalize(Vector3::x()),
+        table: thrust,
+        thrust_column: 0,
+        torque_column: 1,
+        max_command_v: 16.0,
+        time_constant_s: 0.0,
+    });
     Vehicle::new("torpedo", env, hull).with_actuators(vec![rudder], vec![thruster])
 }
 

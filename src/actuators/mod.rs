@@ -11,8 +11,8 @@ pub use control_surface::{
     SurfaceLoads,
 };
 pub(crate) use control_surface::{PairFlow, PlanePair, SectionFlow, SurfacePose};
-pub use rotor::{Rotor, RotorCurve};
-pub use thruster::Thruster;
+pub use rotor::{Rotor, RotorCurve, RotorParams, Spin};
+pub use thruster::{Thruster, ThrusterParams};
 
 /// Most control surfaces a vehicle may have (inputs are fixed-size arrays: no allocation).
 pub const MAX_SURFACES: usize = 8;

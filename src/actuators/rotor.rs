@@ -52,19 +52,63 @@ pub struct Rotor {
     momentum_per_speed: Vector3<f64>,
 }
 
+/// Which way a rotor turns about its thrust axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Spin {
+    /// Right-handed about the axis: `spin = +1` in the equations.
+    RightHanded,
+    /// Left-handed about the axis: `spin = -1`.
+    LeftHanded,
+}
+
+impl Spin {
+    /// +1 or -1, the factor of the equations.
+    pub fn sign(self) -> f64 {
+        match self {
+            Spin::RightHanded => 1.0,
+            Spin::LeftHanded => -1.0,
+        }
+    }
+}
+
+/// What a [`Rotor`] is built from.
+#[derive(Debug, Clone)]
+pub struct RotorParams {
+    /// The name used in files and CSV columns.
+    pub name: String,
+    /// Position in {b}, m.
+    pub r_m: Vector3<f64>,
+    /// Thrust direction â in {b}.
+    pub axis: Unit<Vector3<f64>>,
+    /// Which way it turns about `axis`.
+    pub spin: Spin,
+    /// Thrust and drag torque against speed.
+    pub curve: RotorCurve,
+    /// Lowest commanded speed ω_min, rad/s (≥ 0).
+    pub min_speed_rad_s: f64,
+    /// Highest commanded speed ω_max, rad/s (≥ ω_min).
+    pub max_speed_rad_s: f64,
+    /// Motor lag T_m, s (0: none).
+    pub time_constant_s: f64,
+    /// Rotor inertia about its axis J_r, kg·m² (≥ 0).
+    pub inertia_kg_m2: f64,
+}
+
 impl Rotor {
-    /// Builds a rotor from checked values (spin ±1, 0 ≤ ω_min ≤ ω_max, T_m ≥ 0, J_r ≥ 0).
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        name: impl Into<String>,
-        r_m: Vector3<f64>,
-        axis: Unit<Vector3<f64>>,
-        spin: f64,
-        curve: RotorCurve,
-        (min_speed_rad_s, max_speed_rad_s): (f64, f64),
-        time_constant_s: f64,
-        inertia_kg_m2: f64,
-    ) -> Self {
+    /// Builds a rotor from checked values (0 ≤ ω_min ≤ ω_max, T_m ≥ 0, J_r ≥ 0).
+    pub fn new(params: RotorParams) -> Self {
+        let RotorParams {
+            name,
+            r_m,
+            axis,
+            spin,
+            curve,
+            min_speed_rad_s,
+            max_speed_rad_s,
+            time_constant_s,
+            inertia_kg_m2,
+        } = params;
+        let spin = spin.sign();
         let a = axis.into_inner();
         let wrench_per_speed2 = match &curve {
             RotorCurve::Quadratic { k_t, k_q } => {
@@ -74,7 +118,7 @@ impl Rotor {
             RotorCurve::Tables { .. } => None,
         };
         Self {
-            name: name.into(),
+            name,
             r_m,
             axis,
             spin,
@@ -207,19 +251,24 @@ mod tests {
     use proptest::prelude::*;
 
     fn rotor(x: f64, y: f64, spin: f64) -> Rotor {
-        Rotor::new(
-            "r",
-            Vector3::new(x, y, -0.05),
-            Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0)),
-            spin,
-            RotorCurve::Quadratic {
+        Rotor::new(RotorParams {
+            name: "r".into(),
+            r_m: Vector3::new(x, y, -0.05),
+            axis: Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0)),
+            spin: if spin > 0.0 {
+                Spin::RightHanded
+            } else {
+                Spin::LeftHanded
+            },
+            curve: RotorCurve::Quadratic {
                 k_t: 6.4e-5,
                 k_q: 1.3e-6,
             },
-            (0.0, 1000.0),
-            0.0,
-            4e-4,
-        )
+            min_speed_rad_s: 0.0,
+            max_speed_rad_s: 1000.0,
+            time_constant_s: 0.0,
+            inertia_kg_m2: 4e-4,
+        })
     }
 
     #[test]
@@ -256,16 +305,17 @@ mod tests {
             let a = Vector3::from(axis);
             prop_assume!(a.norm() > 0.1);
             let (k_t, k_q, j_r) = (6.4e-5, 1.3e-6, 4e-4);
-            let rotor = Rotor::new(
-                "r",
-                Vector3::from(r),
-                Unit::new_normalize(a),
-                spin,
-                RotorCurve::Quadratic { k_t, k_q },
-                (0.0, 1200.0),
-                0.0,
-                j_r,
-            );
+            let rotor = Rotor::new(RotorParams {
+                name: "r".into(),
+                r_m: Vector3::from(r),
+                axis: Unit::new_normalize(a),
+                spin: if spin > 0.0 { Spin::RightHanded } else { Spin::LeftHanded },
+                curve: RotorCurve::Quadratic { k_t, k_q },
+                min_speed_rad_s: 0.0,
+                max_speed_rad_s: 1200.0,
+                time_constant_s: 0.0,
+                inertia_kg_m2: j_r,
+            });
             let a = a.normalize();
             let f = k_t * omega * omega * a;
             let m = Vector3::from(r).cross(&f) - spin * k_q * omega * omega * a;

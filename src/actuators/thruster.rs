@@ -28,21 +28,43 @@ pub struct Thruster {
     inv_time_constant: f64,
 }
 
+/// What a [`Thruster`] is built from.
+#[derive(Debug, Clone)]
+pub struct ThrusterParams {
+    /// The name used in files and CSV columns.
+    pub name: String,
+    /// Position in {b}, m.
+    pub r_m: Vector3<f64>,
+    /// Thrust direction d̂ in {b}.
+    pub axis: Unit<Vector3<f64>>,
+    /// Thrust (N) and torque (N·m) over the command voltage (x in V).
+    pub table: Table,
+    /// The column of `table` holding the thrust.
+    pub thrust_column: usize,
+    /// The column of `table` holding the torque.
+    pub torque_column: usize,
+    /// Command limit V_max, V (> 0).
+    pub max_command_v: f64,
+    /// First-order lag T_m, s (0: none).
+    pub time_constant_s: f64,
+}
+
 impl Thruster {
     /// Builds a thruster from checked values: a table over voltage (x in V) with thrust (N)
     /// and torque (N·m) columns, V_max > 0, T_m ≥ 0.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        name: impl Into<String>,
-        r_m: Vector3<f64>,
-        axis: Unit<Vector3<f64>>,
-        table: Table,
-        (thrust_col, torque_col): (usize, usize),
-        max_command_v: f64,
-        time_constant_s: f64,
-    ) -> Self {
+    pub fn new(params: ThrusterParams) -> Self {
+        let ThrusterParams {
+            name,
+            r_m,
+            axis,
+            table,
+            thrust_column: thrust_col,
+            torque_column: torque_col,
+            max_command_v,
+            time_constant_s,
+        } = params;
         Self {
-            name: name.into(),
+            name,
             r_m,
             axis,
             table,
@@ -140,7 +162,16 @@ mod tests {
             Extrapolation::Clamp,
         )
         .unwrap();
-        Thruster::new("main", r, Unit::new_normalize(axis), t, (0, 1), 16.0, 0.0)
+        Thruster::new(ThrusterParams {
+            name: "main".into(),
+            r_m: r,
+            axis: Unit::new_normalize(axis),
+            table: t,
+            thrust_column: 0,
+            torque_column: 1,
+            max_command_v: 16.0,
+            time_constant_s: 0.0,
+        })
     }
 
     #[test]

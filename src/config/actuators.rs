@@ -3,7 +3,8 @@
 use super::{ConfigError, Source, XColumn, load_table, positive};
 use crate::actuators::{
     ControlSurface, ControlSurfaceParams, CpArm, MAX_ROTORS, MAX_SURFACES, MAX_THRUSTERS,
-    RotationalFlow, Rotor, RotorCurve, SurfaceCoefficients, SurfaceKind, Thruster,
+    RotationalFlow, Rotor, RotorCurve, RotorParams, Spin, SurfaceCoefficients, SurfaceKind,
+    Thruster, ThrusterParams,
 };
 use crate::math::Extrapolation;
 use nalgebra::{Unit, Vector3};
@@ -258,15 +259,16 @@ pub(super) fn build_thrusters(
             &["thrust_n", "torque_n_m"],
             c.extrapolation,
         )?;
-        out.push(Thruster::new(
-            c.name.clone(),
-            Vector3::from(c.position_m),
+        out.push(Thruster::new(ThrusterParams {
+            name: c.name.clone(),
+            r_m: Vector3::from(c.position_m),
             axis,
             table,
-            (0, 1),
-            c.max_command_v,
-            c.time_constant_s,
-        ));
+            thrust_column: 0,
+            torque_column: 1,
+            max_command_v: c.max_command_v,
+            time_constant_s: c.time_constant_s,
+        }));
     }
     Ok(out)
 }
@@ -387,16 +389,22 @@ pub(super) fn build_rotors(src: &Source, cfgs: &[RotorConfig]) -> Result<Vec<Rot
                 ));
             }
         };
-        out.push(Rotor::new(
-            c.name.clone(),
-            Vector3::from(c.position_m),
+        out.push(Rotor::new(RotorParams {
+            name: c.name.clone(),
+            r_m: Vector3::from(c.position_m),
             axis,
-            c.spin,
+            // Checked above: +1 or -1.
+            spin: if c.spin > 0.0 {
+                Spin::RightHanded
+            } else {
+                Spin::LeftHanded
+            },
             curve,
-            (c.min_speed_rpm * RPM, c.max_speed_rpm * RPM),
-            c.time_constant_s,
-            c.inertia_kg_m2,
-        ));
+            min_speed_rad_s: c.min_speed_rpm * RPM,
+            max_speed_rad_s: c.max_speed_rpm * RPM,
+            time_constant_s: c.time_constant_s,
+            inertia_kg_m2: c.inertia_kg_m2,
+        }));
     }
     Ok(out)
 }
