@@ -1,6 +1,6 @@
 //! Lookup tables read from CSV files: the header names the columns with their units, the x
 //! column is converted to SI, and every problem is reported with the file, the line and the
-//! column. Owns the file side of [`Table`]; the table's own checks ([`TableError`]) are
+//! column. Owns the file side of [`Table`]; the table's own checks ([`TableError`](crate::math::TableError)) are
 //! math's, applied here row by row so that each message carries its line.
 
 use super::ConfigError;

@@ -16,7 +16,7 @@ use live::Live;
 /// what its inputs alone determine while they stay the same:
 /// - the prepared inputs: the clamped commands, each surface's pose with its sin δ and cos δ,
 ///   the wrench of each thruster without a lag, the part of τ the state does not change;
-/// - the state slots the step can change ([`live`]): an actuator lag settled at its command is
+/// - the state slots the step can change (`live.rs`): an actuator lag settled at its command is
 ///   carried over, so that underwater with the rotors stopped only the rigid body is stepped;
 /// - the integrator's stage slot and stage state, and the surfaces' section flows, so that a
 ///   step neither zeroes nor copies them;

@@ -25,7 +25,7 @@ pub struct Inputs {
     /// The medium whose dynamics apply (paper eq. 12: ζ = 1 in air, 0 in water).
     pub medium: Medium,
     /// Time derivatives of the continuous-time controller states (state slots from
-    /// [`IDX_CONTROL`]), computed by the controller from the same state: the solver integrates
+    /// [`IDX_CONTROL`](super::IDX_CONTROL)), computed by the controller from the same state: the solver integrates
     /// them with the body.
     pub control_dot: [f64; CONTROL_DIM],
     /// Frozen at the surface while the arms move (the published model's `surface = "hold"`):
@@ -47,13 +47,13 @@ pub enum Medium {
     Air,
     /// Partly immersed: the submerged fraction σ of the hull (from the vehicle's immersion
     /// model) scales buoyancy, added mass and damping; actuators act on their own side of the
-    /// surface. Needs [`Vehicle::immersion`].
+    /// surface. Needs [`Vehicle::immersion`](super::Vehicle::immersion).
     Blend,
 }
 
 impl Medium {
     /// ζ of the paper's eq. (12) for the two pure media: 1 in air, 0 in water (for
-    /// [`Medium::Blend`] see [`Vehicle::zeta`]).
+    /// [`Medium::Blend`] see [`Vehicle::zeta`](super::Vehicle::zeta)).
     pub fn zeta(self) -> f64 {
         match self {
             Medium::Water | Medium::Blend => 0.0,
