@@ -90,7 +90,7 @@ impl<'v> Stepper<'v> {
     /// nonzero are updated: the rigid body, the actuator lags present and not settled at their
     /// commands, the controller slots with a nonzero `control_dot` (the others are carried
     /// over unchanged, where the full update adds zeros).
-    #[inline]
+    #[inline(always)]
     pub fn step(
         &mut self,
         tableau: &ButcherTableau,
