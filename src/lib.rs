@@ -29,6 +29,18 @@
 //! allocate; [`stepping::Stepper`] advances it with an explicit Runge-Kutta method given by its
 //! Butcher tableau ([`integrator`]); [`scenario::simulate`] is the fixed-step runner.
 //!
+//! ## Layers
+//! Modules depend one way, each on its own layer and those below:
+//!
+//! ```text
+//! math → rigid_body, hydro, actuators → vehicle → integrator, stepping → control → estimate
+//!      → config → output → scenario → error → reproduce, fixtures → cli
+//! ```
+//! The vehicle is the derivative and nothing of the solver; [`stepping`] keeps what a step can
+//! reuse. `output` (CSV schema and writer, run reader, figures) names no scenario type, so the
+//! runner writes through it. Each layer has its own error type, and all convert into
+//! [`Error`]. `tests/it/layers.rs` fails on a use of a higher layer.
+//!
 //! ## Units
 //! SI everywhere inside (m, s, kg, rad, N, N·m). Input-file keys, public fields and CSV
 //! columns carry their unit (`mass_kg`, `dt_s`, `psi_rad`); degrees appear only at I/O and are
