@@ -13,6 +13,7 @@ use acutus::actuators::{
 use acutus::hydro::RestoringParams;
 use acutus::hydro::{AddedMass, Damping, Restoring};
 use acutus::math::{EulerZyx, Extrapolation, Table};
+use acutus::nalgebra::{Matrix3, Matrix6, Unit, Vector3, Vector6};
 use acutus::rigid_body::Coriolis;
 use acutus::rigid_body::RigidBody;
 use acutus::rigid_body::RigidBodyParams;
@@ -20,7 +21,6 @@ use acutus::scenario::{
     ActuatorSchedule, NoObserver, RunSettings, Signal, TurningCircle, simulate,
 };
 use acutus::vehicle::{Environment, Hull, State, Vehicle};
-use nalgebra::{Matrix3, Matrix6, Unit, Vector3, Vector6};
 use std::path::Path;
 
 /// Builds the vehicle.

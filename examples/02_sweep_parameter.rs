@@ -8,11 +8,11 @@
 
 use acutus::config::{Source, VehicleConfig};
 use acutus::math::EulerZyx;
+use acutus::nalgebra::Vector3;
 use acutus::scenario::{
     ActuatorSchedule, Observer, RunSettings, Sample, Schedule, Signal, simulate,
 };
 use acutus::vehicle::State;
-use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::path::Path;
 

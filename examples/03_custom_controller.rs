@@ -8,9 +8,9 @@
 
 use acutus::config::load_vehicle;
 use acutus::math::EulerZyx;
+use acutus::nalgebra::Vector3;
 use acutus::scenario::{Driver, Flow, NoObserver, RunSettings, simulate};
 use acutus::vehicle::{Inputs, State, StateVector};
-use nalgebra::Vector3;
 use std::path::Path;
 
 /// Depth-hold: pitch setpoint θ_ref = -(kp e + ki ∫e) (nose down to go deeper), flaps

@@ -49,6 +49,20 @@
 //!   DOI 10.5220/0007926104230430.
 //! - P. Bogacki, L. F. Shampine, "A 3(2) pair of Runge-Kutta formulas", Appl. Math. Lett. 2, 1989.
 //!
+//! ## nalgebra
+//! Vectors and matrices in the public API (positions, wrenches, the state vector) are
+//! [`nalgebra`] types, and the crate re-exports the `nalgebra` it is built with: write
+//! `use acutus::nalgebra::Vector3;` and the types always match, with no `nalgebra` dependency
+//! of your own to keep at the same version.
+//!
+//! ```
+//! use acutus::math::EulerZyx;
+//! use acutus::nalgebra::Vector3;
+//! use acutus::vehicle::State;
+//! let x0 = State::at_rest(Vector3::new(0.0, 0.0, 2.0), EulerZyx::default()).to_vector();
+//! assert_eq!(x0[2], 2.0);
+//! ```
+//!
 //! ## Example
 //! ```
 //! use acutus::fixtures;
@@ -87,3 +101,5 @@ pub mod stepping;
 pub mod vehicle;
 
 pub use error::{Error, Result};
+/// The `nalgebra` of the public API's vectors and matrices (see [the crate docs](crate#nalgebra)).
+pub use nalgebra;
