@@ -126,10 +126,15 @@ pub fn vehicle() -> Vehicle {
 pub fn run() -> f64 {
     let v = vehicle();
     let x0 = State::at_rest(Vector3::new(0.0, 0.0, 10.0), EulerZyx::default()).to_vector();
+    // Actuators by name: their positions are their slots in the schedule and the inputs.
+    let main = v
+        .thruster_index("main")
+        .expect("the torpedo has a main thruster");
+    let rudder = v.surface_index("rudder").expect("the torpedo has a rudder");
     let mut base = ActuatorSchedule::default();
-    base.set_thruster(0, Signal::Constant(12.0));
+    base.set_thruster(main, Signal::Constant(12.0));
     let mut rudders = [false; acutus::actuators::MAX_SURFACES];
-    rudders[0] = true;
+    rudders[rudder] = true;
     let mut turn = TurningCircle::new(base, rudders, 20f64.to_radians(), &x0);
     // RK4 at 0.01 s, inputs held over each step (the defaults), for 200 s.
     let settings = RunSettings::default()

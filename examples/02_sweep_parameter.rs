@@ -37,7 +37,10 @@ pub fn run() -> Vec<(f64, f64, f64, f64)> {
                 .static_trim()
                 .map_or(0.0, |t| t.1.to_degrees());
             let mut act = ActuatorSchedule::default();
-            act.set_thruster(0, Signal::Constant(12.0));
+            let main = v
+                .thruster_index("main")
+                .expect("Acutus has a main thruster");
+            act.set_thruster(main, Signal::Constant(12.0));
             let mut driver = Schedule::new(Default::default(), None).with_actuators(act);
             struct Mean(f64, f64, u64);
             impl Observer for Mean {

@@ -1,15 +1,16 @@
 //! The crate's error type, joining one enum per layer: a table's values ([`TableError`], math),
-//! hull terms that make no hull ([`HullError`], vehicle), a CFD table and its fit
-//! ([`EstimateError`], estimate), the input files ([`ConfigError`], config), a simulation
-//! ([`SimError`] and [`RunError`], scenario) and the results ([`OutputError`], output). Each converts into [`Error`] with `From`, so `?` works on any of
-//! them in a function returning [`Result`].
+//! hull terms that make no hull ([`HullError`], vehicle), an actuator name the vehicle does not
+//! have ([`UnknownActuator`], vehicle), a CFD table and its fit ([`EstimateError`], estimate),
+//! the input files ([`ConfigError`], config), a simulation ([`SimError`] and [`RunError`],
+//! scenario) and the results ([`OutputError`], output). Each converts into [`Error`] with
+//! `From`, so `?` works on any of them in a function returning [`Result`].
 
 use crate::config::ConfigError;
 use crate::estimate::EstimateError;
 use crate::math::TableError;
 use crate::output::OutputError;
 use crate::scenario::{RunError, SettingsError, SimError};
-use crate::vehicle::HullError;
+use crate::vehicle::{HullError, UnknownActuator};
 
 /// Any failure of the library, with the process exit code it maps to.
 ///
@@ -68,6 +69,9 @@ pub enum Error {
     /// Run settings built in code are out of range.
     #[error(transparent)]
     Settings(#[from] SettingsError),
+    /// An actuator looked up by a name the vehicle does not have.
+    #[error(transparent)]
+    Actuator(#[from] UnknownActuator),
 }
 
 impl From<RunError> for Error {
@@ -91,7 +95,8 @@ impl Error {
             | Error::Hull(_)
             | Error::Estimate(_)
             | Error::Output(_)
-            | Error::Settings(_) => 2,
+            | Error::Settings(_)
+            | Error::Actuator(_) => 2,
         }
     }
 }
@@ -111,6 +116,7 @@ const _: () = {
     send_sync::<SimError>();
     send_sync::<RunError>();
     send_sync::<OutputError>();
+    send_sync::<UnknownActuator>();
 };
 
 #[cfg(test)]
@@ -161,5 +167,13 @@ mod tests {
         assert_eq!(e.exit_code(), 2);
         let hull: Error = HullError::MassMatrixNotPositiveDefinite.into();
         assert_eq!(hull.exit_code(), 2);
+        let cylinder = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/vehicles/cylinder/vehicle.toml");
+        let unknown: Error = crate::config::load_vehicle(&cylinder)
+            .unwrap()
+            .actuator_index(crate::vehicle::ActuatorKind::Rotor, "front_left")
+            .unwrap_err()
+            .into();
+        assert_eq!(unknown.exit_code(), 2);
     }
 }

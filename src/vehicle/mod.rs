@@ -4,7 +4,8 @@
 //! This module owns the physics of one vehicle at one instant and nothing of the solver:
 //! - [`Hull`] and [`Aerial`] (`hull.rs`): the force terms M, C(ν), D(ν), g(η) in water and in
 //!   air, built from the term types of [`crate::rigid_body`] and [`crate::hydro`];
-//! - [`Inputs`] and [`Medium`] (`inputs.rs`): what acts on the vehicle from outside the state;
+//! - [`Inputs`] and [`Medium`] (`inputs.rs`): what acts on the vehicle from outside the state,
+//!   filled by position or by actuator name ([`Inputs::set_surface`], [`UnknownActuator`]);
 //! - `prepared.rs`: the inputs worked out on the vehicle (commands clamped, surface poses), and
 //!   `surfaces.rs`: the control surfaces as a set, one at a time or in two-lane pairs;
 //! - [`Loads`] (`loads.rs`): every wrench term, for output and tests;
@@ -24,7 +25,7 @@ mod state;
 mod surfaces;
 
 pub use hull::{Aerial, Hull, HullError};
-pub use inputs::{Inputs, Medium};
+pub use inputs::{ActuatorKind, Inputs, Medium, UnknownActuator};
 pub use loads::Loads;
 pub(crate) use prepared::Prepared;
 pub use state::{
@@ -224,6 +225,77 @@ impl Vehicle {
             Medium::Water | Medium::Blend => &self.hull,
             Medium::Air => &self.aerial.hull,
         }
+    }
+
+    /// The control surface named `name` (the first, should a vehicle built in code repeat a
+    /// name; vehicle files reject repeated names).
+    pub fn surface(&self, name: &str) -> Option<&ControlSurface> {
+        self.surfaces.iter().find(|s| s.name() == name)
+    }
+
+    /// The position of the control surface named `name` in [`Vehicle::surfaces`]: its slot in
+    /// [`Inputs::surfaces_rad`].
+    pub fn surface_index(&self, name: &str) -> Option<usize> {
+        self.surfaces.iter().position(|s| s.name() == name)
+    }
+
+    /// The thruster named `name` (the first, as for [`Vehicle::surface`]).
+    pub fn thruster(&self, name: &str) -> Option<&Thruster> {
+        self.thrusters.iter().find(|t| t.name() == name)
+    }
+
+    /// The position of the thruster named `name` in [`Vehicle::thrusters`]: its slot in
+    /// [`Inputs::thrusters_v`].
+    pub fn thruster_index(&self, name: &str) -> Option<usize> {
+        self.thrusters.iter().position(|t| t.name() == name)
+    }
+
+    /// The rotor named `name` (the first, as for [`Vehicle::surface`]).
+    pub fn rotor(&self, name: &str) -> Option<&Rotor> {
+        self.rotors().iter().find(|r| r.name() == name)
+    }
+
+    /// The position of the rotor named `name` in [`Vehicle::rotors`]: its slot in
+    /// [`Inputs::rotors_rad_s`].
+    pub fn rotor_index(&self, name: &str) -> Option<usize> {
+        self.rotors().iter().position(|r| r.name() == name)
+    }
+
+    /// The position of the actuator of `kind` named `name`, or an [`UnknownActuator`] that
+    /// names the vehicle, the name asked for and the names of that kind the vehicle has. Look
+    /// names up once, before the run, and fill [`Inputs`] by position in the loop.
+    ///
+    /// ```
+    /// use acutus::config::load_vehicle;
+    /// use acutus::vehicle::ActuatorKind;
+    /// use std::path::Path;
+    ///
+    /// let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/vehicles/acutus/vehicle.toml");
+    /// let vehicle = load_vehicle(&path)?;
+    /// assert_eq!(vehicle.actuator_index(ActuatorKind::Surface, "flap_right")?, 2);
+    /// let e = vehicle.actuator_index(ActuatorKind::Surface, "elevator").unwrap_err();
+    /// assert_eq!(e.name(), "elevator");
+    /// assert_eq!(e.known(), ["rudder", "flap_left", "flap_right"]);
+    /// # Ok::<(), acutus::Error>(())
+    /// ```
+    pub fn actuator_index(&self, kind: ActuatorKind, name: &str) -> Result<usize, UnknownActuator> {
+        let found = match kind {
+            ActuatorKind::Surface => self.surface_index(name),
+            ActuatorKind::Thruster => self.thruster_index(name),
+            ActuatorKind::Rotor => self.rotor_index(name),
+        };
+        found.ok_or_else(|| {
+            let known = match kind {
+                ActuatorKind::Surface => {
+                    self.surfaces.iter().map(|s| s.name().to_owned()).collect()
+                }
+                ActuatorKind::Thruster => {
+                    self.thrusters.iter().map(|t| t.name().to_owned()).collect()
+                }
+                ActuatorKind::Rotor => self.rotors().iter().map(|r| r.name().to_owned()).collect(),
+            };
+            UnknownActuator::new(&self.name, kind, name, known)
+        })
     }
 
     /// Kinetic energy of the body and the entrained fluid, ½ νᵀ M ν, J (Fossen 2021, eq. 6.3).
