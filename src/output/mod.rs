@@ -58,6 +58,18 @@ pub enum OutputError {
         /// The backend's error.
         source: Box<dyn std::error::Error + Send + Sync>,
     },
+    /// A case or scenario name that is not a plain file stem, so its files would not stay
+    /// inside the output directory (or would be hidden).
+    #[error(
+        "{}: cannot write files named after {name:?}: a name must be letters, digits, '_', '-' and '.', not starting with '.'",
+        dir.display()
+    )]
+    UnsafeName {
+        /// The output directory.
+        dir: PathBuf,
+        /// The name given.
+        name: String,
+    },
     /// A row handed to the [`CsvRecorder`] does not fit its header.
     #[error("{}: cannot write a row of {numbers} numbers under {columns} columns", path.display())]
     RowWidth {

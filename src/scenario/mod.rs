@@ -3,9 +3,11 @@
 //!
 //! Owns [`Scenario`] (a validated scenario file: settings, vehicle, initial state, cases; built
 //! only by validating, in `build`, one function per kind), [`RunSettings`], the drivers of each
-//! kind and the runner that steps them. Reads the parsed files of `crate::config`, steps the
-//! `crate::vehicle` and writes through `crate::output`; default paths are the caller's (the CLI
-//! passes them in [`Overrides`]).
+//! kind and the runner that steps them, and the standard output of a run ([`CaseWriter`],
+//! [`RunSummary`]: the case CSVs and `summary.json`, for the shipped kinds and for a custom
+//! [`Driver`] alike). Reads the parsed files of `crate::config`, steps the `crate::vehicle`
+//! and writes through `crate::output`; default paths are the caller's (the CLI passes them in
+//! [`Overrides`]).
 
 mod build;
 mod flight;
@@ -17,6 +19,7 @@ mod schedule;
 mod settings;
 mod signal;
 mod transition;
+mod writer;
 
 pub use flight::{FLIGHT_BUFFER_CAPACITY, Flight, LOOPS};
 pub use manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
@@ -30,11 +33,14 @@ pub use schedule::{ActuatorSchedule, PiecewiseLinear, Schedule};
 pub use settings::{RunSettings, SettingsError};
 pub use signal::{Breakpoints, Signal};
 pub use transition::{ArmMotion, Arms, Phase, PhaseKind, Transition, Until};
+pub use writer::{
+    CaseWriter, RunSummary, actuator_columns, case_metrics, final_state_json, state_row,
+};
 
 use crate::config::{ConfigError, Overrides, ScenarioKind, Source, VehicleFile};
 use crate::integrator::Method;
-use crate::output::{CsvRecorder, OutputError, schema, write_json};
-use crate::vehicle::{State, StateVector, Vehicle};
+use crate::output::OutputError;
+use crate::vehicle::{State, Vehicle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -254,31 +260,17 @@ impl Scenario {
             .par_iter()
             .map(|c| self.run_case_with_progress(c, Some(out_dir), progress))
             .collect();
-        let mut cases = Vec::with_capacity(results.len());
+        let mut summary = RunSummary::new(
+            &self.name,
+            self.kind,
+            self.vehicle_path.display().to_string(),
+            &self.settings,
+        );
         for (case, r) in self.cases.iter().zip(results) {
             let r = r?;
-            cases.push(json!({
-                "name": r.name,
-                "parameters": case.parameters,
-                "metrics": r.metrics,
-                "csv": format!("{}.csv", r.name),
-            }));
+            summary.push_case(&r.name, case.parameters.clone(), r.metrics);
         }
-        let summary = json!({
-            "scenario": self.name,
-            "kind": self.kind.as_str(),
-            "vehicle": self.vehicle_path.display().to_string(),
-            "integrator": self.settings.method().to_string(),
-            "dt_s": self.settings.dt_s(),
-            "duration_s": self.settings.duration_s(),
-            "input_timing": match self.settings.input_timing() {
-                crate::config::InputTiming::Held => "held",
-                crate::config::InputTiming::Stage => "stage",
-            },
-            "cases": cases,
-        });
-        write_json(&out_dir.join("summary.json"), &summary)?;
-        Ok(summary)
+        Ok(summary.write(out_dir)?)
     }
 
     /// Runs one case; writes its CSV into `out_dir` when given.
@@ -299,7 +291,7 @@ impl Scenario {
                 pending: 0,
             },
         );
-        let (outcome, mut metrics) = match &case.plan {
+        let (outcome, metrics) = match &case.plan {
             Plan::Schedule(s) => {
                 let mut d = s.clone();
                 (
@@ -328,19 +320,11 @@ impl Scenario {
                 (o, d.to_json())
             }
         };
-        let map = metrics.as_object_mut().expect("metrics are a JSON object");
         progress(track.1.pending);
-        if let Value::Object(t) = track.0.to_json() {
-            for (k, v) in t {
-                map.entry(k).or_insert(v);
-            }
-        }
-        map.insert(
-            "final_state".into(),
-            final_state_json(outcome.t_s, &outcome.state),
-        );
-        map.insert("steps".into(), json!(outcome.steps));
-        positive_zeros(&mut metrics);
+        let Value::Object(metrics) = metrics else {
+            unreachable!("every driver's metrics are a JSON object")
+        };
+        let metrics = case_metrics(metrics, &track.0, &outcome);
         Ok(CaseResult {
             name: case.name.clone(),
             outcome,
@@ -359,32 +343,15 @@ impl Scenario {
         let Some(dir) = out_dir else {
             return simulate(self.vehicle(), &self.settings, &x0, driver, track);
         };
-        let mut cols = actuator_columns(self.vehicle());
-        cols.extend(driver.extra_columns());
-        let dest = dir.join(format!("{name}.csv"));
-        let mut rec = Recorder {
-            csv: CsvRecorder::create(&dest, &cols)?,
-            row: Vec::with_capacity(14 + cols.len()),
-            vehicle: self.vehicle(),
-        };
-        match simulate(
+        let mut csv = CaseWriter::create(dir, self.vehicle(), name, &driver.extra_columns())?;
+        let run = simulate(
             self.vehicle(),
             &self.settings,
             &x0,
             driver,
-            &mut (&mut rec, track),
-        ) {
-            Ok(outcome) => {
-                rec.csv.finish()?;
-                Ok(outcome)
-            }
-            Err(RunError::Sim(e)) => {
-                rec.csv
-                    .finish_as(&dir.join(format!("{name}.diverged.csv")))?;
-                Err(e.into())
-            }
-            Err(e) => Err(e),
-        }
+            &mut (&mut csv, track),
+        );
+        csv.finish(run)
     }
 }
 
@@ -406,93 +373,4 @@ impl Observer for Progress<'_> {
         }
         Ok(())
     }
-}
-
-/// CSV columns after the 14 state columns: each surface's deflection (`<name>_deg`, the
-/// command after limiting), each thruster's applied voltage and thrust (`<name>_v`,
-/// `<name>_thrust_n`) and each rotor's speed (`<name>_rpm`).
-pub fn actuator_columns(vehicle: &Vehicle) -> Vec<String> {
-    let mut cols: Vec<String> = vehicle
-        .surfaces()
-        .iter()
-        .map(|s| schema::SURFACE_DEFLECTION.column(s.name()))
-        .collect();
-    for t in vehicle.thrusters() {
-        cols.push(schema::THRUSTER_VOLTAGE.column(t.name()));
-        cols.push(schema::THRUSTER_THRUST.column(t.name()));
-    }
-    for r in vehicle.rotors() {
-        cols.push(schema::ROTOR_SPEED.column(r.name()));
-    }
-    cols
-}
-
-/// Turns samples into CSV rows: state columns, actuator columns, the driver's extras.
-struct Recorder<'a> {
-    csv: CsvRecorder,
-    row: Vec<f64>,
-    vehicle: &'a Vehicle,
-}
-
-/// The 14 state columns of a sample: t, NED position, ZYX Euler angles, ν, ζ.
-pub fn state_row(t_s: f64, x: &StateVector, zeta: f64) -> [f64; 14] {
-    let s = State::from_vector(x);
-    let e = s.euler();
-    let nu = s.nu();
-    // `+ 0.0` turns a negative zero (asin(-0.0), for example) into 0.0 for the reader.
-    [
-        t_s, s.p_n_m.x, s.p_n_m.y, s.p_n_m.z, e.roll, e.pitch, e.yaw, nu[0], nu[1], nu[2], nu[3],
-        nu[4], nu[5], zeta,
-    ]
-    .map(|v| v + 0.0)
-}
-
-impl Observer for Recorder<'_> {
-    fn observe(&mut self, s: &Sample<'_>) -> Result<(), OutputError> {
-        if !s.record {
-            return Ok(());
-        }
-        self.row.clear();
-        self.row.extend_from_slice(&state_row(s.t_s, s.x, s.zeta));
-        for (k, surf) in self.vehicle.surfaces().iter().enumerate() {
-            self.row
-                .push(surf.clamp(s.inputs.surfaces_rad[k]).to_degrees() + 0.0);
-        }
-        for (k, th) in self.vehicle.thrusters().iter().enumerate() {
-            let v = self.vehicle.thruster_voltage(k, s.x, s.inputs);
-            self.row.push(v + 0.0);
-            self.row.push(th.thrust_torque(v).0 + 0.0);
-        }
-        for k in 0..self.vehicle.rotors().len() {
-            self.row.push(
-                self.vehicle.rotor_speed(k, s.x, s.inputs) * 30.0 / std::f64::consts::PI + 0.0,
-            );
-        }
-        self.row.extend_from_slice(s.extras);
-        self.csv.write_row(&self.row)
-    }
-}
-
-/// Rewrites every -0.0 in a JSON tree as 0.0 (a sign on zero means nothing to a reader).
-fn positive_zeros(v: &mut Value) {
-    match v {
-        Value::Number(n)
-            if n.as_f64() == Some(0.0) && n.as_f64().is_some_and(f64::is_sign_negative) =>
-        {
-            *v = json!(0.0);
-        }
-        Value::Array(a) => a.iter_mut().for_each(positive_zeros),
-        Value::Object(o) => o.values_mut().for_each(positive_zeros),
-        _ => {}
-    }
-}
-
-/// The state as a JSON object keyed by the CSV column names.
-pub fn final_state_json(t_s: f64, x: &StateVector) -> Value {
-    let row = state_row(t_s, x, f64::NAN);
-    let mut m = serde_json::Map::new();
-    for (name, v) in crate::output::STATE_COLUMNS.iter().zip(row.iter()).take(13) {
-        m.insert((*name).to_string(), json!(v));
-    }
-    Value::Object(m)
 }

@@ -138,7 +138,10 @@ pub struct Sample<'a> {
     pub extras: &'a [f64],
 }
 
-/// Receives samples as the run goes (CSV writer, metrics, progress).
+/// Receives samples as the run goes (CSV writer, metrics, progress). Observers combine as a
+/// pair, `&mut (&mut a, &mut b)`, each seeing every sample in turn. The standard CSV is
+/// [`CaseWriter`](super::CaseWriter)'s, the track metrics
+/// [`TrackMetrics`](super::TrackMetrics)'.
 pub trait Observer {
     /// Called for every sample.
     fn observe(&mut self, s: &Sample<'_>) -> Result<(), OutputError>;

@@ -38,6 +38,20 @@ fn example_02_sweeps_the_centre_of_buoyancy() {
 fn example_03_holds_depth_with_a_custom_controller() {
     let z = ex03::run();
     assert!((z - 8.0).abs() < 0.5, "final depth {z}");
+    // Written out, the same run: its CSV and summary, and nothing else, in the directory given.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("out");
+    assert_eq!(ex03::run_into(&dir).unwrap(), z);
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["depth-hold.csv", "summary.json"]);
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 1);
+    let csv = std::fs::read_to_string(dir.join("depth-hold.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with(",depth_ref_m"));
+    assert_eq!(csv.lines().count(), 1 + 12_001);
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The cross-module integration tests, in one binary (one link, one process start):
 //! analytic reference problems, structural invariants (proptest), integrator convergence and
-//! call counts, and the command-line interface.
+//! call counts, the command-line interface, and the library's standard output writer.
 
 mod aerial;
 mod analytic;
@@ -20,3 +20,4 @@ mod reproduction;
 mod transition;
 mod validation;
 mod vehicles;
+mod writer;

@@ -116,13 +116,13 @@ fn series_polylines(svg: &str) -> Vec<Vec<(i32, i32)>> {
 
 /// One figure's expectations: its texts (title, axis labels, legend labels) and the number
 /// of line series.
-struct Expect<'a> {
-    figure: &'a str,
-    texts: &'a [&'a str],
-    series: usize,
+pub(super) struct Expect<'a> {
+    pub(super) figure: &'a str,
+    pub(super) texts: &'a [&'a str],
+    pub(super) series: usize,
 }
 
-fn check_figures(plots: &Path, case: &str, expected: &[Expect<'_>]) {
+pub(super) fn check_figures(plots: &Path, case: &str, expected: &[Expect<'_>]) {
     let mut names: Vec<String> = std::fs::read_dir(plots)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
