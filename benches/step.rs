@@ -8,7 +8,7 @@ use acutus::integrator::Method;
 use acutus::stepping::Stepper;
 use acutus::vehicle::Inputs;
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Vector6;
+use acutus::nalgebra::Vector6;
 use std::hint::black_box;
 
 fn derivative(c: &mut Criterion) {
