@@ -16,12 +16,13 @@ pub use error::ConfigError;
 pub use matrix::SquareMatrix;
 pub(crate) use scenario::missing_section;
 pub use scenario::{
-    ArmsConfig, CommonConfig, FlightConfig, FlightScenarioConfig, HoverConfig, HoverScenarioConfig,
-    InitialConfig, InputTiming, Interpolation, OutputConfig, Overrides, PhaseConfig,
-    PhaseKindConfig, PitchConfig, PitchScenarioConfig, Reversal, ScenarioConfig, ScenarioKind,
-    ScheduleConfig, ScheduleScenarioConfig, SignalConfig, TransitionScenarioConfig,
-    TurningCircleConfig, TurningCircleScenarioConfig, UntilConfig, WrenchFrame, WrenchPointConfig,
-    ZigzagConfig, ZigzagScenarioConfig,
+    ArmsConfig, CommonConfig, FlightConfig, FlightPhaseConfig, FlightScenarioConfig, HoverConfig,
+    HoverScenarioConfig, InitialConfig, InputTiming, Interpolation, OutputConfig, Overrides,
+    PhaseConfig, PhaseKindConfig, PitchConfig, PitchScenarioConfig, Reversal, ScenarioConfig,
+    ScenarioKind, ScheduleConfig, ScheduleScenarioConfig, SignalConfig, SurfacePhaseConfig,
+    TransitionScenarioConfig, TurningCircleConfig, TurningCircleScenarioConfig,
+    UnderwaterPhaseConfig, UntilConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
+    ZigzagScenarioConfig,
 };
 pub use source::Source;
 pub use table_file::{XColumn, load_table, read_table};

@@ -14,14 +14,16 @@ use super::{ConfigError, MediumRule, Source};
 use crate::integrator::Method;
 use serde::Deserialize;
 use std::path::PathBuf;
-use toml::de::{DeTable, DeValue};
+use toml::Spanned;
+use toml::de::{DeTable, DeValue, ValueDeserializer};
 
 mod sections;
 
 pub use sections::{
-    ArmsConfig, FlightConfig, HoverConfig, InitialConfig, Interpolation, OutputConfig, PhaseConfig,
-    PhaseKindConfig, PitchConfig, Reversal, ScheduleConfig, SignalConfig, TurningCircleConfig,
-    UntilConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
+    ArmsConfig, FlightConfig, FlightPhaseConfig, HoverConfig, InitialConfig, Interpolation,
+    OutputConfig, PhaseConfig, PhaseKindConfig, PitchConfig, Reversal, ScheduleConfig,
+    SignalConfig, SurfacePhaseConfig, TurningCircleConfig, UnderwaterPhaseConfig, UntilConfig,
+    WrenchFrame, WrenchPointConfig, ZigzagConfig,
 };
 
 /// The kind of scenario (`kind = "schedule"`); each kind reads its own section.
@@ -284,7 +286,9 @@ flat_file!(TransitionFile => TransitionScenarioConfig {
 impl ScenarioConfig {
     /// Parses a scenario file. Unknown keys, wrong types and missing keys are the TOML parser's
     /// messages with their line and column; a section of another kind (or a missing one that the
-    /// kind requires) names the section and both kinds; a non-finite number names its key.
+    /// kind requires) names the section and both kinds; a key a `[[phase]]` of its kind does not
+    /// take names the phase, its kind and the keys it takes, with the line; a non-finite number
+    /// names its key.
     pub fn parse(src: &Source) -> Result<Self, ConfigError> {
         src.parse::<ScenarioConfig>()
             .map_err(|tagged| locate_error(src).unwrap_or(tagged))
@@ -354,6 +358,11 @@ fn locate_error(src: &Source) -> Option<ConfigError> {
     if let Err(e) = check_kind_keys(src, root.get_ref(), kind) {
         return Some(e);
     }
+    if kind == ScenarioKind::Transition
+        && let Some(e) = locate_phase_error(src, root.get_ref())
+    {
+        return Some(e);
+    }
     root.get_mut().remove("kind");
     let de = toml::de::Deserializer::from(root);
     let read = match kind {
@@ -406,6 +415,107 @@ fn check_kind_keys(
         }
     }
     Ok(())
+}
+
+/// The located message for the first `[[phase]]` the tagged parse rejects. A phase is itself an
+/// internally tagged enum, read through a buffer without spans: its `kind` is checked here, its
+/// keys against those its kind takes (a key of another kind names that kind and lists the keys of
+/// this one), and the phase is read again as its kind's struct from the spanned document, for
+/// the TOML parser's message with its line and column.
+fn locate_phase_error(src: &Source, root: &DeTable<'_>) -> Option<ConfigError> {
+    let phases = root.get("phase")?.get_ref().as_array()?;
+    for (i, phase) in phases.iter().enumerate() {
+        let Some(table) = phase.get_ref().as_table() else {
+            continue;
+        };
+        let kind_key = format!("phase[{i}].kind");
+        let kind = match table.get("kind").map(|k| k.get_ref()) {
+            None => {
+                return Some(ConfigError::Invalid {
+                    path: src.path().to_path_buf(),
+                    line: src.line(&format!("phase[{i}]")),
+                    key: kind_key,
+                    constraint: PHASE_KINDS.to_string(),
+                    value: "missing".to_string(),
+                });
+            }
+            Some(v) => match PhaseKindConfig::ALL
+                .into_iter()
+                .find(|k| v.as_str() == Some(k.as_str()))
+            {
+                Some(k) => k,
+                None => {
+                    let got = v
+                        .as_str()
+                        .map_or_else(|| a(v.type_str()), |s| format!("\"{s}\""));
+                    return Some(src.invalid(&kind_key, PHASE_KINDS, got));
+                }
+            },
+        };
+        let mut keys: Vec<_> = table.iter().map(|(k, _)| k).collect();
+        keys.sort_by_key(|k| k.span().start);
+        if let Some(k) = keys
+            .iter()
+            .find(|k| !kind.keys().any(|own| own == k.get_ref()))
+        {
+            return Some(phase_key_error(src, i, kind, k.get_ref()));
+        }
+        let mut table = table.clone();
+        table.remove("kind");
+        let de = ValueDeserializer::from(Spanned::new(phase.span(), DeValue::Table(table)));
+        let read = match kind {
+            PhaseKindConfig::Underwater => UnderwaterPhaseConfig::deserialize(de).map(drop),
+            PhaseKindConfig::Surface => SurfacePhaseConfig::deserialize(de).map(drop),
+            PhaseKindConfig::Flight => FlightPhaseConfig::deserialize(de).map(drop),
+        };
+        if let Err(mut e) = read {
+            e.set_input(Some(src.text()));
+            return Some(ConfigError::Parse {
+                path: src.path().to_path_buf(),
+                message: e.to_string().trim_end().to_string(),
+            });
+        }
+    }
+    None
+}
+
+/// The values of a phase's `kind`.
+const PHASE_KINDS: &str = "\"underwater\", \"surface\" or \"flight\"";
+
+/// The error for key `k` of phase `i`, which its kind does not take: names the kind the key
+/// belongs to, if any, and lists the keys this kind takes.
+fn phase_key_error(src: &Source, i: usize, kind: PhaseKindConfig, k: &str) -> ConfigError {
+    let a = |kind: PhaseKindConfig| a(&format!("{} phase", kind.as_str()));
+    let takes = kind.keys().collect::<Vec<_>>().join(", ");
+    let (constraint, value) = match PhaseKindConfig::ALL
+        .into_iter()
+        .find(|other| other.own_keys().contains(&k))
+    {
+        Some(owner) => (
+            format!(
+                "absent in {} (it is a key of {}; {} takes {takes})",
+                a(kind),
+                a(owner),
+                a(kind)
+            ),
+            "given",
+        ),
+        None => (
+            format!("one of the keys {} takes ({takes})", a(kind)),
+            "an unknown key",
+        ),
+    };
+    src.invalid(&format!("phase[{i}].{k}"), constraint, value)
+}
+
+/// `word` after its indefinite article (`an integer`, `a surface phase`).
+fn a(word: &str) -> String {
+    let article = if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    };
+    format!("{article} {word}")
 }
 
 /// The error for a kind's required section that is absent.
@@ -501,6 +611,62 @@ mod tests {
         assert_eq!(
             e,
             "s.toml: turning_circle must be present for kind = \"turning_circle\", got missing"
+        );
+    }
+
+    #[test]
+    fn each_phase_kind_lists_the_keys_its_struct_reads() {
+        // serde's message for an unknown field lists every field of the struct, in order.
+        fn fields<T: serde::de::DeserializeOwned + std::fmt::Debug>() -> Vec<String> {
+            let e = toml::from_str::<T>("zz = 1").unwrap_err().to_string();
+            let list = e
+                .split("expected one of ")
+                .nth(1)
+                .unwrap_or_else(|| panic!("{e}"));
+            let mut out = vec!["kind".to_string()];
+            out.extend(
+                list.trim()
+                    .split(", ")
+                    .map(|f| f.trim_matches('`').to_string()),
+            );
+            out
+        }
+        let read = [
+            fields::<UnderwaterPhaseConfig>(),
+            fields::<SurfacePhaseConfig>(),
+            fields::<FlightPhaseConfig>(),
+        ];
+        for (kind, read) in PhaseKindConfig::ALL.into_iter().zip(read) {
+            let mut listed: Vec<&str> = kind.keys().collect();
+            let mut read: Vec<&str> = read.iter().map(String::as_str).collect();
+            listed.sort_unstable();
+            read.sort_unstable();
+            assert_eq!(listed, read, "{kind:?}");
+        }
+    }
+
+    #[test]
+    fn a_phase_error_names_the_phase_and_its_line() {
+        let head = "kind = \"transition\"\nduration_s = 1.0\n[[phase]]\nkind = \"surface\"\n\
+                    [[phase]]\nkind = \"underwater\"\n";
+        let e = error(&format!("{head}roll_deg = {{ value = 1.0 }}\n"));
+        assert_eq!(
+            e,
+            "s.toml:7: phase[1].roll_deg must be absent in an underwater phase (it is a key of a \
+             flight phase; an underwater phase takes name, kind, until, until_time_s, \
+             surface_deg, thruster_v, thruster_fraction), got given"
+        );
+        let e = error(&format!("{head}until_time_s = \"x\"\n"));
+        assert!(e.contains("TOML parse error at line 7, column 16"), "{e}");
+        assert!(
+            e.contains("invalid type: string \"x\", expected f64"),
+            "{e}"
+        );
+        let e = error(&format!("{head}[[phase]]\nkind = 2\n"));
+        assert_eq!(
+            e,
+            "s.toml:8: phase[2].kind must be \"underwater\", \"surface\" or \"flight\", got an \
+             integer"
         );
     }
 

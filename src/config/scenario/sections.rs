@@ -1,14 +1,15 @@
 //! The sections of a scenario file, each a serde mirror of its table (`deny_unknown_fields`,
 //! unit-suffixed keys): the initial state, the output options, signals, and each kind's own
 //! section (`[schedule]`, `[zigzag]`, `[turning_circle]`, `[pitch]`, `[hover]`, `[flight]`,
-//! `[[phase]]`). Checked with the scenario by the scenario module.
+//! `[[phase]]`, each phase a tagged enum by its own `kind`). Checked with the scenario by the
+//! scenario module.
 
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
-/// The kind of a transition phase.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
+/// The kind of a transition phase: the `kind` key of a `[[phase]]`, which chooses the keys the
+/// phase takes ([`PhaseKindConfig::keys`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PhaseKindConfig {
     /// Water dynamics with thruster and surface schedules.
     Underwater,
@@ -16,6 +17,44 @@ pub enum PhaseKindConfig {
     Surface,
     /// Air dynamics with the autopilot.
     Flight,
+}
+
+/// The keys every phase takes, whatever its kind.
+const PHASE_KEYS: [&str; 4] = ["name", "kind", "until", "until_time_s"];
+
+impl PhaseKindConfig {
+    /// Every kind, in the order of the documentation.
+    pub const ALL: [PhaseKindConfig; 3] = [
+        PhaseKindConfig::Underwater,
+        PhaseKindConfig::Surface,
+        PhaseKindConfig::Flight,
+    ];
+
+    /// The name used in files (`kind = "underwater"`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PhaseKindConfig::Underwater => "underwater",
+            PhaseKindConfig::Surface => "surface",
+            PhaseKindConfig::Flight => "flight",
+        }
+    }
+
+    /// The keys only a phase of this kind takes (no two kinds share one).
+    pub fn own_keys(self) -> &'static [&'static str] {
+        match self {
+            PhaseKindConfig::Underwater => &["surface_deg", "thruster_v", "thruster_fraction"],
+            PhaseKindConfig::Surface => &["arms", "behaviour", "level_on_exit", "surface_on_exit"],
+            PhaseKindConfig::Flight => &["altitude_m", "roll_deg", "pitch_deg", "yaw_deg"],
+        }
+    }
+
+    /// Every key a phase of this kind takes: those of every phase (`name`, `kind`, `until`,
+    /// `until_time_s`), then its own.
+    pub fn keys(self) -> impl Iterator<Item = &'static str> {
+        PHASE_KEYS
+            .into_iter()
+            .chain(self.own_keys().iter().copied())
+    }
 }
 
 /// When a phase ends.
@@ -44,45 +83,123 @@ pub enum ArmsConfig {
     Retract,
 }
 
-/// One `[[phase]]` of a transition scenario. Keys belong to one kind each; see
-/// `docs/scenario.md`.
+/// One `[[phase]]` of a transition scenario, by its `kind`. Each kind reads its own keys only
+/// (`deny_unknown_fields`), so a key of another kind is an error; see `docs/scenario.md`.
+///
+/// serde reads an internally tagged enum through a buffer that drops the TOML spans: the
+/// scenario's parser reads a rejected phase again, straight from the spanned document, for its
+/// line.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum PhaseConfig {
+    /// `kind = "underwater"`.
+    Underwater(UnderwaterPhaseConfig),
+    /// `kind = "surface"`.
+    Surface(SurfacePhaseConfig),
+    /// `kind = "flight"`.
+    Flight(FlightPhaseConfig),
+}
+
+impl PhaseConfig {
+    /// The phase's kind.
+    pub fn kind(&self) -> PhaseKindConfig {
+        match self {
+            PhaseConfig::Underwater(_) => PhaseKindConfig::Underwater,
+            PhaseConfig::Surface(_) => PhaseKindConfig::Surface,
+            PhaseConfig::Flight(_) => PhaseKindConfig::Flight,
+        }
+    }
+
+    /// Name in the event log (default: the kind and the index).
+    pub fn name(&self) -> Option<&str> {
+        match self {
+            PhaseConfig::Underwater(p) => p.name.as_deref(),
+            PhaseConfig::Surface(p) => p.name.as_deref(),
+            PhaseConfig::Flight(p) => p.name.as_deref(),
+        }
+    }
+
+    /// When the phase ends (defaults: underwater `surface`, surface `arms`, flight `end`).
+    pub fn until(&self) -> Option<UntilConfig> {
+        match self {
+            PhaseConfig::Underwater(p) => p.until,
+            PhaseConfig::Surface(p) => p.until,
+            PhaseConfig::Flight(p) => p.until,
+        }
+    }
+
+    /// The end time for `until = "time"`, s.
+    pub fn until_time_s(&self) -> Option<f64> {
+        match self {
+            PhaseConfig::Underwater(p) => p.until_time_s,
+            PhaseConfig::Surface(p) => p.until_time_s,
+            PhaseConfig::Flight(p) => p.until_time_s,
+        }
+    }
+}
+
+/// `kind = "underwater"`: water dynamics with the arms retracted, surface and thruster schedules
+/// (as `[schedule]`, without the wrench).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct PhaseConfig {
-    /// Name in the event log (default: the kind and the index).
+pub struct UnderwaterPhaseConfig {
+    /// Name in the event log (default `underwater-<index>`).
     pub name: Option<String>,
-    /// `underwater`, `surface` or `flight`.
-    pub kind: PhaseKindConfig,
-    /// When the phase ends (defaults: underwater `surface`, surface `arms`, flight `end`).
+    /// When the phase ends (default `surface`).
     pub until: Option<UntilConfig>,
     /// The end time for `until = "time"`, s.
     pub until_time_s: Option<f64>,
-    /// Underwater: surface deflections, degrees, by surface name or kind.
+    /// Surface deflections, degrees, by surface name or kind.
     #[serde(default)]
     pub surface_deg: BTreeMap<String, SignalConfig>,
-    /// Underwater: thruster commands, V, by thruster name or `all`.
+    /// Thruster commands, V, by thruster name or `all`.
     #[serde(default)]
     pub thruster_v: BTreeMap<String, SignalConfig>,
-    /// Underwater: thruster commands as fractions of `max_command_v`.
+    /// Thruster commands as fractions of `max_command_v`.
     #[serde(default)]
     pub thruster_fraction: BTreeMap<String, SignalConfig>,
-    /// Surface: `extend` or `retract` (default: extend after an underwater phase, else retract).
+}
+
+/// `kind = "surface"`: at the surface while the arms move.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfacePhaseConfig {
+    /// Name in the event log (default `surface-<index>`).
+    pub name: Option<String>,
+    /// When the phase ends (default `arms`).
+    pub until: Option<UntilConfig>,
+    /// The end time for `until = "time"`, s.
+    pub until_time_s: Option<f64>,
+    /// `extend` or `retract` (default: retract after a flight phase, else extend).
     pub arms: Option<ArmsConfig>,
-    /// Surface: `hold` or `float` (default: the vehicle's `[transition] surface`).
+    /// `hold` or `float` (default: the vehicle's `[transition] surface`).
     pub behaviour: Option<crate::config::SurfaceBehaviour>,
-    /// Surface, on leaving: roll and pitch set to 0 (default false).
+    /// On leaving: roll and pitch set to 0 (default false).
     #[serde(default)]
     pub level_on_exit: bool,
-    /// Surface, on leaving: z set to 0 (default false).
+    /// On leaving: z set to 0 (default false).
     #[serde(default)]
     pub surface_on_exit: bool,
-    /// Flight: altitude setpoint, m, positive up.
+}
+
+/// `kind = "flight"`: air dynamics with the arms extended, the vehicle's autopilot tracking
+/// setpoint schedules (as `[flight]`, with other defaults).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlightPhaseConfig {
+    /// Name in the event log (default `flight-<index>`).
+    pub name: Option<String>,
+    /// When the phase ends (default `end`).
+    pub until: Option<UntilConfig>,
+    /// The end time for `until = "time"`, s.
+    pub until_time_s: Option<f64>,
+    /// Altitude setpoint, m, positive up (default 0: the surface).
     pub altitude_m: Option<SignalConfig>,
-    /// Flight: roll setpoint, degrees.
+    /// Roll setpoint, degrees (default 0).
     pub roll_deg: Option<SignalConfig>,
-    /// Flight: pitch setpoint, degrees.
+    /// Pitch setpoint, degrees (default 0).
     pub pitch_deg: Option<SignalConfig>,
-    /// Flight: yaw setpoint, degrees.
+    /// Yaw setpoint, degrees (default: the initial yaw).
     pub yaw_deg: Option<SignalConfig>,
 }
 

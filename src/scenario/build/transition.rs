@@ -1,7 +1,8 @@
 //! Validation of `kind = "transition"`: each `[[phase]]` checked in order against the arms'
 //! state the phases before it leave (underwater with the arms in, flight with them out, a
 //! surface phase moving them), its end condition on the scenario's clock, and the medium rule
-//! against the vehicle's hull.
+//! against the vehicle's hull. A phase's keys are its kind's own by then (the parse rejects a
+//! key of another kind).
 
 use super::super::flight::Flight;
 use super::super::schedule::ActuatorSchedule;
@@ -9,8 +10,9 @@ use super::super::signal::Signal;
 use super::super::{ArmMotion, Case, Phase, PhaseKind, Plan, Transition, Until};
 use super::{Ctx, check_autopilot_period};
 use crate::config::{
-    ArmsConfig, ConfigError, MediumRule, PhaseConfig, PhaseKindConfig, ScenarioKind, SignalConfig,
-    TransitionScenarioConfig, UntilConfig,
+    ArmsConfig, ConfigError, FlightPhaseConfig, MediumRule, PhaseConfig, PhaseKindConfig,
+    ScenarioKind, SignalConfig, SurfacePhaseConfig, TransitionScenarioConfig,
+    UnderwaterPhaseConfig, UntilConfig,
 };
 use serde_json::json;
 
@@ -28,7 +30,7 @@ pub(super) fn transition(
             ScenarioKind::Transition,
         ));
     }
-    if t.phase.iter().any(|p| p.kind == PhaseKindConfig::Flight)
+    if t.phase.iter().any(|p| p.kind() == PhaseKindConfig::Flight)
         && let Some(autopilot) = ctx.file.autopilot()
     {
         check_autopilot_period(ctx, autopilot)?;
@@ -74,67 +76,27 @@ struct Walk<'c, 'a> {
 }
 
 impl Walk<'_, '_> {
-    /// Phase `i`: its keys, its end, its name and what it does.
+    /// Phase `i`: its end, its name and what it does.
     fn phase(&mut self, i: usize, p: &PhaseConfig) -> Result<Phase, ConfigError> {
-        let kind_name = match p.kind {
-            PhaseKindConfig::Underwater => "underwater",
-            PhaseKindConfig::Surface => "surface",
-            PhaseKindConfig::Flight => "flight",
-        };
-        self.check_foreign_keys(i, p, kind_name)?;
         let until = self.until(i, p)?;
-        let name = p.name.clone().unwrap_or_else(|| format!("{kind_name}-{i}"));
-        let kind = match p.kind {
-            PhaseKindConfig::Underwater => self.underwater(i, p)?,
-            PhaseKindConfig::Surface => self.surface(i, p)?,
-            PhaseKindConfig::Flight => self.flight(i, p)?,
+        let name = p
+            .name()
+            .map_or_else(|| format!("{}-{i}", p.kind().as_str()), str::to_string);
+        let kind = match p {
+            PhaseConfig::Underwater(u) => self.underwater(i, u)?,
+            PhaseConfig::Surface(s) => self.surface(i, s)?,
+            PhaseConfig::Flight(f) => self.flight(i, f)?,
         };
-        self.prev = Some(p.kind);
+        self.prev = Some(p.kind());
         Ok(Phase { name, kind, until })
-    }
-
-    /// Keys of other phase kinds are mistakes: names the first one found.
-    fn check_foreign_keys(
-        &self,
-        i: usize,
-        p: &PhaseConfig,
-        kind_name: &str,
-    ) -> Result<(), ConfigError> {
-        let foreign: &[(&str, bool)] = match p.kind {
-            PhaseKindConfig::Underwater => &[
-                ("arms", p.arms.is_some()),
-                ("behaviour", p.behaviour.is_some()),
-                ("altitude_m", p.altitude_m.is_some()),
-                ("pitch_deg", p.pitch_deg.is_some()),
-            ],
-            PhaseKindConfig::Surface => &[
-                ("thruster_v", !p.thruster_v.is_empty()),
-                ("surface_deg", !p.surface_deg.is_empty()),
-                ("altitude_m", p.altitude_m.is_some()),
-                ("pitch_deg", p.pitch_deg.is_some()),
-            ],
-            PhaseKindConfig::Flight => &[
-                ("thruster_v", !p.thruster_v.is_empty()),
-                ("surface_deg", !p.surface_deg.is_empty()),
-                ("arms", p.arms.is_some()),
-                ("behaviour", p.behaviour.is_some()),
-            ],
-        };
-        if let Some((k, _)) = foreign.iter().find(|(_, there)| *there) {
-            return Err(self.ctx.src.invalid(
-                &key(i, k),
-                format!("absent in a {kind_name} phase"),
-                "given",
-            ));
-        }
-        Ok(())
     }
 
     /// When phase `i` ends (defaults: underwater at the surface, at the surface with the arms,
     /// in flight with the run); a time must be later than every earlier end.
     fn until(&mut self, i: usize, p: &PhaseConfig) -> Result<Until, ConfigError> {
         let src = self.ctx.src;
-        let until = p.until.unwrap_or(match p.kind {
+        let kind = p.kind();
+        let until = p.until().unwrap_or(match kind {
             PhaseKindConfig::Underwater => UntilConfig::Surface,
             PhaseKindConfig::Surface => UntilConfig::Arms,
             PhaseKindConfig::Flight => UntilConfig::End,
@@ -143,7 +105,7 @@ impl Walk<'_, '_> {
             UntilConfig::Surface => Until::Surface,
             UntilConfig::Water => Until::Water,
             UntilConfig::Arms => {
-                if p.kind != PhaseKindConfig::Surface {
+                if kind != PhaseKindConfig::Surface {
                     return Err(src.invalid(
                         &key(i, "until"),
                         "`arms` only in a surface phase",
@@ -162,7 +124,7 @@ impl Walk<'_, '_> {
                 }
                 Until::End
             }
-            UntilConfig::Time => match p.until_time_s {
+            UntilConfig::Time => match p.until_time_s() {
                 Some(t) if t > self.last_end => {
                     self.last_end = t;
                     Until::Time(t)
@@ -189,7 +151,11 @@ impl Walk<'_, '_> {
     }
 
     /// An underwater phase: arms retracted, surface and thruster signals.
-    fn underwater(&mut self, i: usize, p: &PhaseConfig) -> Result<PhaseKind, ConfigError> {
+    fn underwater(
+        &mut self,
+        i: usize,
+        p: &UnderwaterPhaseConfig,
+    ) -> Result<PhaseKind, ConfigError> {
         let ctx = self.ctx;
         if self.arms_out == Some(true) {
             return Err(ctx.src.invalid(
@@ -212,7 +178,7 @@ impl Walk<'_, '_> {
 
     /// A surface phase: an arm motion the arms can make (default: retract after a flight phase,
     /// else extend).
-    fn surface(&mut self, i: usize, p: &PhaseConfig) -> Result<PhaseKind, ConfigError> {
+    fn surface(&mut self, i: usize, p: &SurfacePhaseConfig) -> Result<PhaseKind, ConfigError> {
         let arms = match p.arms {
             Some(ArmsConfig::Extend) => ArmMotion::Extend,
             Some(ArmsConfig::Retract) => ArmMotion::Retract,
@@ -241,7 +207,7 @@ impl Walk<'_, '_> {
 
     /// A flight phase: the vehicle's autopilot with the arms out, tracking setpoint signals
     /// (defaults: altitude 0, level, the initial heading).
-    fn flight(&mut self, i: usize, p: &PhaseConfig) -> Result<PhaseKind, ConfigError> {
+    fn flight(&mut self, i: usize, p: &FlightPhaseConfig) -> Result<PhaseKind, ConfigError> {
         let ctx = self.ctx;
         let Some(autopilot) = ctx.file.autopilot() else {
             return Err(ctx.src.invalid(
@@ -280,4 +246,105 @@ impl Walk<'_, '_> {
 /// The key `phase[i].k`.
 fn key(i: usize, k: &str) -> String {
     format!("phase[{i}].{k}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::Plan;
+    use crate::config::{Overrides, PhaseConfig, ScenarioConfig, Source};
+    use crate::scenario::Scenario;
+    use std::path::{Path, PathBuf};
+
+    /// Every shipped `kind = "transition"` file.
+    fn shipped_transitions() -> Vec<PathBuf> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenarios");
+        let mut out = Vec::new();
+        for dir in [root.clone(), root.join("icinco2019")] {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_some_and(|e| e == "toml")
+                    && std::fs::read_to_string(&path)
+                        .unwrap()
+                        .contains("kind = \"transition\"")
+                {
+                    out.push(path);
+                }
+            }
+        }
+        out.sort();
+        out
+    }
+
+    /// The keys of a parsed phase that hold a value (every key a shipped file gives does).
+    fn given_keys(p: &PhaseConfig) -> Vec<&'static str> {
+        let mut keys = vec!["kind"];
+        let mut add = |k: &'static str, there: bool| {
+            if there {
+                keys.push(k);
+            }
+        };
+        add("name", p.name().is_some());
+        add("until", p.until().is_some());
+        add("until_time_s", p.until_time_s().is_some());
+        match p {
+            PhaseConfig::Underwater(u) => {
+                add("surface_deg", !u.surface_deg.is_empty());
+                add("thruster_v", !u.thruster_v.is_empty());
+                add("thruster_fraction", !u.thruster_fraction.is_empty());
+            }
+            PhaseConfig::Surface(s) => {
+                add("arms", s.arms.is_some());
+                add("behaviour", s.behaviour.is_some());
+                add("level_on_exit", s.level_on_exit);
+                add("surface_on_exit", s.surface_on_exit);
+            }
+            PhaseConfig::Flight(f) => {
+                add("altitude_m", f.altitude_m.is_some());
+                add("roll_deg", f.roll_deg.is_some());
+                add("pitch_deg", f.pitch_deg.is_some());
+                add("yaw_deg", f.yaw_deg.is_some());
+            }
+        }
+        keys.sort_unstable();
+        keys
+    }
+
+    #[test]
+    fn every_shipped_transition_parses_key_for_key_and_validates() {
+        let files = shipped_transitions();
+        assert!(files.len() >= 5, "{files:?}");
+        for path in &files {
+            let what = path.display();
+            let src = Source::load(path).unwrap();
+            let ScenarioConfig::Transition(t) = ScenarioConfig::parse(&src).unwrap() else {
+                panic!("{what}: not a transition");
+            };
+            let raw: toml::Table = toml::from_str(src.text()).unwrap();
+            let raw = raw["phase"].as_array().unwrap();
+            assert_eq!(t.phase.len(), raw.len(), "{what}");
+            for (i, (p, r)) in t.phase.iter().zip(raw).enumerate() {
+                let r = r.as_table().unwrap();
+                assert_eq!(Some(p.kind().as_str()), r["kind"].as_str(), "{what} [{i}]");
+                assert_eq!(
+                    p.name(),
+                    r.get("name").and_then(|n| n.as_str()),
+                    "{what} [{i}]"
+                );
+                assert_eq!(
+                    p.until_time_s(),
+                    r.get("until_time_s").and_then(|v| v.as_float()),
+                    "{what} [{i}]"
+                );
+                let mut keys: Vec<&str> = r.keys().map(String::as_str).collect();
+                keys.sort_unstable();
+                assert_eq!(given_keys(p), keys, "{what} [{i}]");
+            }
+            let scenario = Scenario::load(path, &Overrides::default()).unwrap();
+            let [case] = scenario.cases() else {
+                panic!("{what}: one case");
+            };
+            assert!(matches!(case.plan(), Plan::Transition(_)), "{what}");
+            assert_eq!(case.parameters()["phases"], raw.len(), "{what}");
+        }
+    }
 }
