@@ -5,10 +5,10 @@
 
 use acutus::fixtures;
 use acutus::integrator::Method;
+use acutus::nalgebra::Vector6;
 use acutus::stepping::Stepper;
 use acutus::vehicle::Inputs;
 use criterion::{Criterion, criterion_group, criterion_main};
-use acutus::nalgebra::Vector6;
 use std::hint::black_box;
 
 fn derivative(c: &mut Criterion) {
