@@ -2,9 +2,8 @@
 //! errors of the layers the config layer calls while loading: a table's values
 //! ([`TableError`], math) and a CFD table's fit ([`EstimateError`], estimate).
 
-use crate::estimate::EstimateError;
+use crate::estimate::{EstimateError, Line};
 use crate::math::TableError;
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// A problem with an input file. Every variant names the file; validation errors also name the
@@ -62,17 +61,6 @@ pub enum ConfigError {
     /// error names the table's file and, where known, its line.
     #[error(transparent)]
     Estimate(#[from] EstimateError),
-}
-
-struct Line(Option<usize>);
-
-impl fmt::Display for Line {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.0 {
-            Some(l) => write!(f, ":{l}"),
-            None => Ok(()),
-        }
-    }
 }
 
 impl ConfigError {

@@ -132,8 +132,8 @@ impl fmt::Display for Problem<'_> {
     }
 }
 
-/// `:line` after a path, when the line is known.
-struct Line(Option<usize>);
+/// `:line` after a path, when the line is known (the config layer's messages use it too).
+pub(crate) struct Line(pub(crate) Option<usize>);
 
 impl fmt::Display for Line {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

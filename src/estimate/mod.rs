@@ -76,6 +76,7 @@ mod error;
 mod fit;
 mod table;
 
+pub(crate) use error::Line;
 pub use error::{EstimateError, FitProblem};
 pub use fit::{DampingFit, FitModel, FitOptions, RSquared, Sign, TermFit};
 pub use table::{Axis, CFD_HEADER, CfdRow, CfdTable, FORCE_LETTERS};
