@@ -31,10 +31,13 @@ pub struct ControlSurfaceConfig {
     pub area_m2: f64,
     /// A fixed centre of pressure in {b} (FRD) relative to the body origin, m. Give this, or
     /// `hinge_point_m` with `cp_arm_m`.
+    #[serde(default, deserialize_with = "super::exact::option")]
     pub centre_of_pressure_m: Option<[f64; 3]>,
     /// A point on the hinge line in {b}, m (with `cp_arm_m`: a moving centre of pressure).
+    #[serde(default, deserialize_with = "super::exact::option")]
     pub hinge_point_m: Option<[f64; 3]>,
     /// Lever arm from the hinge point to the centre of pressure at zero deflection, {b}, m.
+    #[serde(default, deserialize_with = "super::exact::option")]
     pub cp_arm_m: Option<[f64; 3]>,
     /// How the arm turns: `deflection` (default, with the plate) or `flow_angle_eq9` (the
     /// paper's eq. 9 lever arms; reproduces the published model, not physical).
@@ -42,6 +45,7 @@ pub struct ControlSurfaceConfig {
     pub cp_arm_rotation: CpArm,
     /// Hinge axis in {b}; a positive deflection rotates the plate about it by the right-hand
     /// rule. Normalised at load; must not be parallel to body x (the chord at zero deflection).
+    #[serde(deserialize_with = "super::exact::array")]
     pub hinge_axis: [f64; 3],
     /// CSV table of C_L and C_D against angle of attack: columns `alpha_deg` (or `alpha_rad`),
     /// `cl`, `cd`, over 0-90°. Path relative to the vehicle file.
@@ -50,6 +54,7 @@ pub struct ControlSurfaceConfig {
     #[serde(default = "clamp_policy")]
     pub extrapolation: Extrapolation,
     /// Deflection limits [lo, hi], degrees, lo < hi.
+    #[serde(deserialize_with = "super::exact::array")]
     pub deflection_limits_deg: [f64; 2],
     /// Include ω × r_cp in the flow at the centre of pressure (default true).
     #[serde(default = "yes")]
@@ -63,8 +68,10 @@ pub struct ThrusterConfig {
     /// Unique name.
     pub name: String,
     /// Position in {b}, m.
+    #[serde(deserialize_with = "super::exact::array")]
     pub position_m: [f64; 3],
     /// Thrust direction in {b} for positive thrust (normalised at load; nonzero).
+    #[serde(deserialize_with = "super::exact::array")]
     pub direction: [f64; 3],
     /// CSV table with columns `voltage_v`, `thrust_n`, `torque_n_m`; path relative to the
     /// vehicle file. Torque is about `direction`.
@@ -280,9 +287,10 @@ pub struct RotorConfig {
     /// Unique name.
     pub name: String,
     /// Position of the rotor hub in {b}, m.
+    #[serde(deserialize_with = "super::exact::array")]
     pub position_m: [f64; 3],
     /// Thrust direction in {b} (normalised at load; default [0, 0, -1]: up for a level vehicle).
-    #[serde(default = "up")]
+    #[serde(default = "up", deserialize_with = "super::exact::array")]
     pub axis: [f64; 3],
     /// +1: the rotor spins right-handed about `axis`; -1: left-handed.
     pub spin: f64,

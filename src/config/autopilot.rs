@@ -21,8 +21,10 @@ pub struct PidConfig {
     #[serde(default = "default_n")]
     pub filter_n_rad_s: f64,
     /// Integral limits [lo, hi] (default unlimited).
+    #[serde(default, deserialize_with = "super::exact::option")]
     pub integral_limits: Option<[f64; 2]>,
     /// Output limits [lo, hi] (default unlimited).
+    #[serde(default, deserialize_with = "super::exact::option")]
     pub output_limits: Option<[f64; 2]>,
     /// Initial value of the integral term's output (default 0).
     #[serde(default)]
@@ -104,6 +106,7 @@ fn deg() -> f64 {
 #[serde(deny_unknown_fields)]
 pub struct CommandMixerConfig {
     /// One row per rotor, in rotor order: coefficients on [throttle, roll, pitch, yaw].
+    #[serde(deserialize_with = "super::exact::rows")]
     pub rows: Vec<[f64; 4]>,
     /// Scale of the axis commands, rpm per unit command.
     pub scale_rpm: f64,

@@ -4,6 +4,7 @@
 mod actuators;
 mod autopilot;
 mod error;
+mod exact;
 mod matrix;
 mod scenario;
 mod source;

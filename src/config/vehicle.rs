@@ -138,6 +138,7 @@ pub struct AerialConfig {
     /// Mass in air, kg (default `rigid_body.mass_kg`).
     pub mass_kg: Option<f64>,
     /// Centre of gravity in air, {b}, m (default `rigid_body.cg_m`).
+    #[serde(default, deserialize_with = "super::exact::option")]
     pub cg_m: Option<[f64; 3]>,
     /// Inertia about the CG in air, kg·m² (default `rigid_body.inertia_kg_m2`).
     pub inertia_kg_m2: Option<SquareMatrix<3>>,
@@ -147,10 +148,10 @@ pub struct AerialConfig {
     /// the underwater weight `restoring.weight_n`).
     pub weight_n: Option<f64>,
     /// Linear drag coefficients per axis [X_u, Y_v, Z_w, K_p, M_q, N_r], SI (default 0).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::exact::array")]
     pub drag_linear_si: [f64; 6],
     /// Quadratic drag coefficients per axis, SI (default 0).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::exact::array")]
     pub drag_quadratic_si: [f64; 6],
     /// `[aerial.autopilot]`: the flight controller (needed by flight scenarios).
     pub autopilot: Option<super::autopilot::AutopilotConfig>,
@@ -201,7 +202,7 @@ pub struct RigidBodyConfig {
     /// m, kg, > 0.
     pub mass_kg: f64,
     /// Centre of gravity r_g in {b} (FRD) relative to the body origin, m (default 0).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::exact::array")]
     pub cg_m: [f64; 3],
     /// Inertia about the CG in {b} axes, kg·m²: `[Ixx, Iyy, Izz]` or the full 3×3 matrix
     /// (products of inertia with Fossen's sign: off-diagonal entries are -Ixy etc.).
@@ -222,7 +223,7 @@ pub struct RestoringConfig {
     /// Displaced volume ∇, m³, giving B = ρ_w g ∇. Give this or `buoyancy_n`.
     pub volume_m3: Option<f64>,
     /// Centre of buoyancy r_b in {b}, m (default 0).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::exact::array")]
     pub cb_m: [f64; 3],
 }
 

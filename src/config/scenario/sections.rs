@@ -231,17 +231,19 @@ pub struct FlightConfig {
 #[serde(deny_unknown_fields)]
 pub struct InitialConfig {
     /// Position of the body origin in NED, m (z is depth).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::config::exact::array")]
     pub position_m: [f64; 3],
     /// ZYX Euler angles [roll, pitch, yaw] in degrees (or give `euler_rad`).
+    #[serde(default, deserialize_with = "crate::config::exact::option")]
     pub euler_deg: Option<[f64; 3]>,
     /// ZYX Euler angles [roll, pitch, yaw] in radians (or give `euler_deg`).
+    #[serde(default, deserialize_with = "crate::config::exact::option")]
     pub euler_rad: Option<[f64; 3]>,
     /// Body linear velocity [u, v, w], m/s.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::config::exact::array")]
     pub velocity_m_s: [f64; 3],
     /// Body angular velocity [p, q, r], rad/s.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::config::exact::array")]
     pub angular_velocity_rad_s: [f64; 3],
 }
 
@@ -319,6 +321,7 @@ pub struct SignalConfig {
     /// A constant value.
     pub value: Option<f64>,
     /// Breakpoints `[t_s, value]`, times >= 0 and strictly increasing.
+    #[serde(default, deserialize_with = "crate::config::exact::option_rows")]
     pub points: Option<Vec<[f64; 2]>>,
     /// `linear` (default) or `step`.
     #[serde(default)]
@@ -354,6 +357,7 @@ pub struct ZigzagConfig {
     pub reversal: Reversal,
     /// Window [t0, t1] for the mean pitch and surge, s (default: from 20 s after the start to
     /// the end, or the whole run when it is 20 s or shorter).
+    #[serde(default, deserialize_with = "crate::config::exact::option")]
     pub metrics_window_s: Option<[f64; 2]>,
     /// Surfaces driven: a name or kind (default `rudder`).
     pub surface: Option<String>,
@@ -394,9 +398,9 @@ pub struct WrenchPointConfig {
     /// Time, s, >= 0, strictly increasing along the list.
     pub t_s: f64,
     /// Force [X, Y, Z], N.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::config::exact::array")]
     pub force_n: [f64; 3],
     /// Moment [K, M, N], N·m.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::config::exact::array")]
     pub moment_n_m: [f64; 3],
 }
