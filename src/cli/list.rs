@@ -43,6 +43,10 @@ pub fn default_data_dir() -> PathBuf {
 
 pub(super) fn list(dir: Option<PathBuf>, out: &mut dyn Write) -> Result<(), CliError> {
     let dir = dir.unwrap_or_else(default_data_dir);
+    // A directory that cannot be listed is bad input, not an empty list.
+    if let Err(source) = std::fs::read_dir(&dir) {
+        return Err(crate::config::ConfigError::Io { path: dir, source }.into());
+    }
     let mut files = Vec::new();
     toml_files(&dir, &mut files);
     let (mut vehicles, mut scenarios) = (Vec::new(), Vec::new());

@@ -159,7 +159,8 @@ where
                 msg.push_str(&format!("\n  caused by: {s}"));
                 src = s.source();
             }
-            eprintln!("{msg}");
+            // A closed or full stderr must not turn the exit code into a panic's 101.
+            let _ = writeln!(std::io::stderr(), "{msg}");
             e.exit_code()
         }
     }

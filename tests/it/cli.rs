@@ -492,3 +492,55 @@ fn a_scenario_without_a_vehicle_flies_the_corrected_acutus() {
         );
     }
 }
+
+/// Runs the built binary with its standard error on `/dev/full` (every write fails with ENOSPC)
+/// and returns the exit code.
+fn code_with_stderr_full(args: &[&OsStr]) -> i32 {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .expect("/dev/full exists on Linux");
+    Command::new(env!("CARGO_BIN_EXE_acutus"))
+        .args(args)
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(full)
+        .status()
+        .expect("the acutus binary runs")
+        .code()
+        .expect("an exit code, not a signal")
+}
+
+#[test]
+fn a_full_stderr_keeps_the_documented_exit_codes() {
+    // Writing the message fails; the exit code must still say what happened (a panic in
+    // eprintln! made it 101).
+    let bad = root().join("tests/data/bad/v-cg-too-long.toml");
+    assert_eq!(
+        code_with_stderr_full(&[OsStr::new("check"), bad.as_os_str()]),
+        2
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("unstable.toml"), UNSTABLE_VEHICLE).unwrap();
+    let sc = write_scenario(tmp.path(), "dive.toml", "unstable.toml", "");
+    let out_dir = tmp.path().join("out");
+    let run = [
+        OsStr::new("run"),
+        sc.as_os_str(),
+        OsStr::new("-o"),
+        out_dir.as_os_str(),
+        OsStr::new("--quiet"),
+    ];
+    assert_eq!(code_with_stderr_full(&run), 1);
+}
+
+#[test]
+fn list_of_a_directory_that_cannot_be_read_is_exit_2() {
+    for dir in ["/nonexistent-acutus-data", "/dev/zero"] {
+        let o = acutus(["list", dir]);
+        assert_eq!(code(&o), 2, "{dir}: {}", stdout(&o));
+        let err = stderr(&o);
+        assert!(err.contains(dir) && err.contains("cannot read"), "{err}");
+        assert!(stdout(&o).is_empty(), "{dir}: printed a listing");
+    }
+}
