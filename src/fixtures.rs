@@ -244,3 +244,46 @@ pub const AWKWARD_FLOATS: [f64; 34] = [
     f64::INFINITY,
     f64::NEG_INFINITY,
 ];
+
+/// A damping with cross-coupling, as (L, Q) of D_ij(ν) = L_ij + Q_ij |ν_j| (SI units): the
+/// diagonal plus heave force from surge, yaw moment from sway, pitch moment from heave and
+/// roll moment from yaw rate. The CFD fits are tested on it.
+pub fn coupled_damping() -> (Matrix6<f64>, Matrix6<f64>) {
+    let mut l = Matrix6::from_diagonal(&Vector6::new(2.0, 10.0, 12.0, 0.5, 2.0, 2.5));
+    let mut q = Matrix6::from_diagonal(&Vector6::new(3.0, 40.0, 45.0, 0.1, 4.0, 4.5));
+    l[(2, 0)] = 0.75;
+    q[(2, 0)] = -1.25;
+    l[(5, 1)] = -3.5;
+    q[(5, 1)] = 6.0;
+    l[(4, 2)] = 1.5;
+    q[(3, 5)] = 0.2;
+    (l, q)
+}
+
+/// A CFD table in the format `acutus estimate damping` reads, synthesized from `d`: for each
+/// axis, a run at rest and one at each of `speeds_per_sign` with both signs, the force on the
+/// body being −D(ν)ν plus a fresh `noise()` on every force value (`|| 0.0` for exact data).
+pub fn synthetic_cfd_table(
+    d: &Damping,
+    axes: &[crate::estimate::Axis],
+    speeds_per_sign: &[f64],
+    mut noise: impl FnMut() -> f64,
+) -> String {
+    let mut s = format!(
+        "# synthesized in a test\n{}\n",
+        crate::estimate::CFD_HEADER.join(",")
+    );
+    for &axis in axes {
+        let mut speeds = vec![0.0];
+        speeds.extend(speeds_per_sign);
+        speeds.extend(speeds_per_sign.iter().map(|v| -v));
+        for v in speeds {
+            let mut nu = Vector6::zeros();
+            nu[axis.index()] = v;
+            let f = -d.wrench(&nu);
+            let cols: Vec<String> = f.iter().map(|x| format!("{:?}", x + noise())).collect();
+            s.push_str(&format!("{axis},{v:?},{}\n", cols.join(",")));
+        }
+    }
+    s
+}

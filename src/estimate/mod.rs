@@ -115,22 +115,9 @@ mod tests {
         speeds_per_sign: &[f64],
         d: &Damping,
         axes: &[Axis],
-        mut noise: impl FnMut() -> f64,
+        noise: impl FnMut() -> f64,
     ) -> String {
-        let mut s = csv_header();
-        for &axis in axes {
-            let mut speeds = vec![0.0];
-            speeds.extend(speeds_per_sign);
-            speeds.extend(speeds_per_sign.iter().map(|v| -v));
-            for v in speeds {
-                let mut nu = Vector6::zeros();
-                nu[axis.index()] = v;
-                let f = -d.wrench(&nu);
-                let cols: Vec<String> = f.iter().map(|x| format!("{:?}", x + noise())).collect();
-                s.push_str(&format!("{axis},{v:?},{}\n", cols.join(",")));
-            }
-        }
-        s
+        crate::fixtures::synthetic_cfd_table(d, axes, speeds_per_sign, noise)
     }
 
     fn write_temp(text: &str) -> tempfile::NamedTempFile {
@@ -145,19 +132,7 @@ mod tests {
         fit_file(f.path(), options)
     }
 
-    /// Diagonal damping plus cross-coupling: heave force from surge, yaw moment from sway,
-    /// pitch moment from heave, roll moment from yaw rate.
-    fn coupled() -> (Matrix6<f64>, Matrix6<f64>) {
-        let mut l = Matrix6::from_diagonal(&Vector6::new(2.0, 10.0, 12.0, 0.5, 2.0, 2.5));
-        let mut q = Matrix6::from_diagonal(&Vector6::new(3.0, 40.0, 45.0, 0.1, 4.0, 4.5));
-        l[(2, 0)] = 0.75;
-        q[(2, 0)] = -1.25;
-        l[(5, 1)] = -3.5;
-        q[(5, 1)] = 6.0;
-        l[(4, 2)] = 1.5;
-        q[(3, 5)] = 0.2;
-        (l, q)
-    }
+    use crate::fixtures::coupled_damping as coupled;
 
     // Exact data: the only error is rounding in the synthesized forces and the SVD, ~1e-15
     // relative to the largest coefficient in a column; 1e-10 leaves a wide margin.

@@ -6,7 +6,6 @@ use acutus::config::ConfigError;
 use acutus::estimate::{Axis, CFD_HEADER, DampingFit, EstimateError, FitOptions, Sign, fit_file};
 use acutus::hydro::Damping;
 use approx::assert_relative_eq;
-use nalgebra::{Matrix6, Vector6};
 use std::io::Write;
 
 /// Speeds at which the synthetic CFD runs are made, per sign (m/s or rad/s).
@@ -23,20 +22,7 @@ fn csv_header() -> String {
 /// One CFD row per axis and speed (both signs, plus a run at rest per axis), the force on the
 /// body being −D(ν)ν.
 fn synthesize(d: &Damping, axes: &[Axis]) -> String {
-    let mut s = csv_header();
-    for &axis in axes {
-        let mut speeds = vec![0.0];
-        speeds.extend(SPEEDS);
-        speeds.extend(SPEEDS.iter().map(|v| -v));
-        for v in speeds {
-            let mut nu = Vector6::zeros();
-            nu[axis.index()] = v;
-            let f = -d.wrench(&nu);
-            let cols: Vec<String> = f.iter().map(|x| format!("{x:?}")).collect();
-            s.push_str(&format!("{axis},{v:?},{}\n", cols.join(",")));
-        }
-    }
-    s
+    acutus::fixtures::synthetic_cfd_table(d, axes, &SPEEDS, || 0.0)
 }
 
 fn fit_text(text: &str, options: &FitOptions) -> DampingFit {
@@ -46,19 +32,7 @@ fn fit_text(text: &str, options: &FitOptions) -> DampingFit {
     fit_file(f.path(), options).unwrap()
 }
 
-/// Diagonal damping plus cross-coupling: heave force from surge, yaw moment from sway, pitch
-/// moment from heave, roll moment from yaw rate.
-fn coupled() -> (Matrix6<f64>, Matrix6<f64>) {
-    let mut l = Matrix6::from_diagonal(&Vector6::new(2.0, 10.0, 12.0, 0.5, 2.0, 2.5));
-    let mut q = Matrix6::from_diagonal(&Vector6::new(3.0, 40.0, 45.0, 0.1, 4.0, 4.5));
-    l[(2, 0)] = 0.75;
-    q[(2, 0)] = -1.25;
-    l[(5, 1)] = -3.5;
-    q[(5, 1)] = 6.0;
-    l[(4, 2)] = 1.5;
-    q[(3, 5)] = 0.2;
-    (l, q)
-}
+use acutus::fixtures::coupled_damping as coupled;
 
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
