@@ -6,18 +6,19 @@
 //! This needs no external tool (`/usr/bin/time` may be missing) and, unlike
 //! `getrusage(RUSAGE_CHILDREN)`, is not mixed up with other children of the test process.
 //!
-//! Why a run of 10⁷ steps (10⁶ for the turning circle, the hover and the transition) is
-//! enough: everything a run keeps is either of fixed size or bounded independently of its
-//! length. The CSV rows are streamed through a 64 KiB buffer; the track metrics are running sums
-//! and extrema; a turning circle keeps at most `TURN_WINDOW_CAPACITY` samples for its steady
-//! window (5.2 MB; in practice one turn, about 14 000 samples at 35°); a hover's or flight's
-//! loop metrics are running values; a transition's flight phase keeps at most
+//! Why a run of 10⁷ steps (10⁶ for the other kinds) is enough: everything a run keeps is
+//! either of fixed size or bounded independently of its length. The CSV rows are streamed
+//! through a 64 KiB buffer; the track metrics are running sums and extrema; the event lists
+//! (surface crossings, zigzag reversals and overshoots) keep their first `EVENT_CAPACITY`
+//! events and count the rest; a turning circle keeps at most `TURN_WINDOW_CAPACITY` samples
+//! for its steady window (5.2 MB; in practice one turn, about 14 000 samples at 35°); a hover's
+//! or flight's loop metrics are running values; a transition's flight phase keeps at most
 //! `FLIGHT_BUFFER_CAPACITY` samples (4.7 MB); a `schedule` driver holds its breakpoints only.
-//! What grows is the per-event lists (surface crossings, zigzag reversals), a few bytes per
-//! event. So the peak of a run is reached once its bounded buffers are full, and the test checks
-//! both the bound and that 100 times as many steps (10 for the others) add next to nothing. Each
-//! worker thread runs one case at a time, so the pool is fixed at the project machine's 2
-//! threads (`RAYON_NUM_THREADS`).
+//! So the peak of a run is reached once its bounded buffers are full, and the test checks both
+//! the bound and that 100 times as many steps (10 for the others) add next to nothing. Every
+//! kind is run: `schedule`, `zigzag`, `turning_circle`, `pitch`, `hover`, `flight` and
+//! `transition`. Each worker thread runs one case at a time, so the pool is fixed at the project
+//! machine's 2 threads (`RAYON_NUM_THREADS`).
 
 #![cfg(target_os = "linux")]
 
@@ -82,11 +83,15 @@ fn assert_bounded(what: &str, [short, long]: [u64; 2], [short_peak, long_peak]: 
     );
 }
 
+/// The text of the shipped scenario `data/scenarios/NAME`.
+fn shipped_text(name: &str) -> String {
+    std::fs::read_to_string(fixtures::crate_dir().join("data/scenarios").join(name)).unwrap()
+}
+
 /// A shipped scenario (`data/scenarios/NAME`) with its vehicle path made absolute and each line
 /// that starts with one of the `replacements`' prefixes replaced by its text (each must occur).
 fn shipped_with(name: &str, replacements: &[(&str, String)]) -> String {
-    let shipped =
-        std::fs::read_to_string(fixtures::crate_dir().join("data/scenarios").join(name)).unwrap();
+    let shipped = shipped_text(name);
     let vehicle = fixtures::crate_dir().join("data/vehicles/acutus/vehicle.toml");
     let mut used = vec![false; replacements.len()];
     let mut text = String::new();
@@ -169,13 +174,18 @@ fn long_shipped_runs(
     let dir = tempfile::tempdir().unwrap();
     let mut peaks = Vec::new();
     for steps in [long / 10, long] {
-        let mut replacements = vec![
+        let mut replacements = vec![(
+            "duration_s = ",
+            format!("duration_s = {:?}", steps as f64 * dt_s),
+        )];
+        replacements.push(if shipped_text(name).contains("\ndecimation = ") {
+            ("decimation = ", "decimation = 10000".to_string())
+        } else {
             (
-                "duration_s = ",
-                format!("duration_s = {:?}", steps as f64 * dt_s),
-            ),
-            ("decimation = ", "decimation = 10000".to_string()),
-        ];
+                "[initial]",
+                "[output]\ndecimation = 10000\n\n[initial]".to_string(),
+            )
+        });
         replacements.extend(extra.iter().cloned());
         let text = shipped_with(name, &replacements);
         assert!(text.contains(&format!("dt_s = {dt_s:?}\n")), "{name}: dt_s");
@@ -244,4 +254,48 @@ fn a_long_flight_phase_is_thinned_to_a_bounded_buffer() {
             assert!(m["altitude"]["final_reference"].is_number(), "{m}");
         },
     );
+}
+
+#[test]
+fn a_long_zigzag_keeps_a_bounded_list_of_reversals() {
+    // The shipped zigzag switching at 1° instead of 15°: a reversal every 0.16 s, so 10⁵ and
+    // 10⁶ steps give about 6 400 and 64 000 reversals. Kept whole, with their overshoots and
+    // the summary's JSON of them, they took about 400 bytes each: 23 MB more for the longer
+    // run.
+    let switch = [(
+        "heading_switch_deg = ",
+        "heading_switch_deg = 1.0".to_string(),
+    )];
+    long_shipped_runs("zigzag", "zigzag.toml", 0.01, &switch, |steps, s| {
+        let m = &s["cases"][0]["metrics"];
+        let count = m["reversal_count"].as_u64().unwrap();
+        let kept = m["execute_times_s"].as_array().unwrap().len() as u64;
+        // About one reversal per 16 steps, and the list holds the first of them.
+        assert!(
+            count > steps / 20 && count < steps / 10,
+            "{count} reversals"
+        );
+        assert_eq!(kept, count.min(acutus::scenario::EVENT_CAPACITY as u64));
+        assert_eq!(m["overshoots_deg"].as_array().unwrap().len() as u64, kept);
+    });
+}
+
+#[test]
+fn a_long_pitch_run_keeps_running_metrics() {
+    // The shipped pitch manoeuvre, its flap held at 0° after 30 s: a pitch case reports the
+    // track metrics only.
+    long_shipped_runs("pitch", "pitch.toml", 0.01, &[], |steps, s| {
+        assert_eq!(s["cases"][0]["metrics"]["steps"], steps);
+    });
+}
+
+#[test]
+fn a_long_flight_keeps_running_metrics() {
+    // The shipped altitude step of the aerial vehicle (2 ms steps), held at its new altitude.
+    long_shipped_runs("flight", "altitude-step.toml", 0.002, &[], |_, s| {
+        let m = &s["cases"][0]["metrics"];
+        assert_eq!(m["metrics_sample_stride"], 1, "{m}");
+        let late = m["altitude"]["max_abs_error_late"].as_f64().unwrap();
+        assert!(late < 1e-3, "{m}");
+    });
 }

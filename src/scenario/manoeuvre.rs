@@ -1,6 +1,7 @@
 //! Closed-loop manoeuvre logic: the zigzag (rudder reversed on heading) and the turning
 //! circle (constant rudder, track recorded for the circle fit).
 
+use super::events::EventLog;
 use super::metrics::TurnTrack;
 use super::runner::{Driver, Flow};
 use super::schedule::ActuatorSchedule;
@@ -37,11 +38,11 @@ pub struct Zigzag {
     rudder_sign: f64,
     /// Sign of Δψ at which the next reversal happens; 0 before the first.
     target: f64,
-    reversals_s: Vec<f64>,
+    reversals_s: EventLog<f64>,
     /// Direction and running maximum (value, time) of the overshoot being tracked.
     peak: Option<(f64, f64, f64)>,
-    overshoots_rad: Vec<f64>,
-    overshoot_times_s: Vec<f64>,
+    /// Overshoot beyond ψ_s (rad) and the time of its extremum (s), per finished reversal.
+    overshoots: EventLog<(f64, f64)>,
     sums: (f64, f64, u64),
     last_t: f64,
     last_val: f64,
@@ -73,10 +74,9 @@ impl Zigzag {
             psi0: psi0_rad,
             rudder_sign: 1.0,
             target: 0.0,
-            reversals_s: Vec::new(),
+            reversals_s: EventLog::default(),
             peak: None,
-            overshoots_rad: Vec::new(),
-            overshoot_times_s: Vec::new(),
+            overshoots: EventLog::default(),
             sums: (0.0, 0.0, 0),
             last_t: 0.0,
             last_val: 0.0,
@@ -121,13 +121,12 @@ impl Zigzag {
 
     fn finish_peak(&mut self) {
         if let Some((_, v, t)) = self.peak.take() {
-            self.overshoots_rad.push(v - self.psi_s_rad);
-            self.overshoot_times_s.push(t);
+            self.overshoots.push((v - self.psi_s_rad, t));
         }
     }
 
-    /// Rudder reversal times, s.
-    pub fn reversals_s(&self) -> &[f64] {
+    /// Rudder reversal times, s: the first [`super::EVENT_CAPACITY`], with the count of all.
+    pub fn reversals_s(&self) -> &EventLog<f64> {
         &self.reversals_s
     }
 
@@ -136,20 +135,20 @@ impl Zigzag {
     /// `overshoot_times_s`, and `mean_pitch_deg`, `mean_surge_m_s` (arithmetic means of the
     /// per-step samples with t in `metrics_window_s`).
     pub fn to_json(&self) -> Value {
-        let mut overshoots = self.overshoots_rad.clone();
-        let mut times = self.overshoot_times_s.clone();
+        let mut overshoots = self.overshoots.clone();
         if let Some((_, v, t)) = self.peak {
             // The extremum counts when it lies before the end and the heading has come back.
             if t < self.last_t && self.last_val < v {
-                overshoots.push(v - self.psi_s_rad);
-                times.push(t);
+                overshoots.push((v - self.psi_s_rad, t));
             }
         }
+        let kept = overshoots.kept();
         let (sp, su, n) = self.sums;
         json!({
-            "execute_times_s": self.reversals_s,
-            "overshoots_deg": overshoots.iter().map(|o| o.to_degrees()).collect::<Vec<_>>(),
-            "overshoot_times_s": times,
+            "execute_times_s": self.reversals_s.kept(),
+            "reversal_count": self.reversals_s.count(),
+            "overshoots_deg": kept.iter().map(|(o, _)| o.to_degrees()).collect::<Vec<_>>(),
+            "overshoot_times_s": kept.iter().map(|(_, t)| *t).collect::<Vec<_>>(),
             "mean_pitch_deg": if n > 0 { Some((sp / n as f64).to_degrees()) } else { None },
             "mean_surge_m_s": if n > 0 { Some(su / n as f64) } else { None },
             "metrics_window_s": [self.window_s.0, self.window_s.1],

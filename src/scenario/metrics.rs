@@ -2,6 +2,7 @@
 //! every kind, and the turning-circle analysis (circle fit, advance, transfer, tactical
 //! diameter).
 
+use super::events::EventLog;
 use super::runner::{Observer, Sample};
 use crate::math::ssa;
 use crate::output::OutputError;
@@ -20,7 +21,7 @@ pub struct TrackMetrics {
     path_xz: f64,
     path_3d: f64,
     last: Option<(f64, Vector3<f64>)>,
-    crossings: Vec<f64>,
+    crossings: EventLog<f64>,
     samples: u64,
 }
 
@@ -35,7 +36,7 @@ impl Default for TrackMetrics {
             path_xz: 0.0,
             path_3d: 0.0,
             last: None,
-            crossings: Vec::new(),
+            crossings: EventLog::default(),
             samples: 0,
         }
     }
@@ -76,8 +77,9 @@ impl Observer for TrackMetrics {
 }
 
 impl TrackMetrics {
-    /// Times at which z changed sign between consecutive steps, s (linear interpolation).
-    pub fn surface_crossings_s(&self) -> &[f64] {
+    /// Times at which z changed sign between consecutive steps, s (linear interpolation): the
+    /// first [`super::EVENT_CAPACITY`], with the count of all of them.
+    pub fn surface_crossings_s(&self) -> &EventLog<f64> {
         &self.crossings
     }
 
@@ -95,7 +97,8 @@ impl TrackMetrics {
             "max_speed_m_s": self.max_speed,
             "path_length_xz_m": self.path_xz,
             "path_length_m": self.path_3d,
-            "surface_crossing_times_s": self.crossings,
+            "surface_crossing_times_s": self.crossings.kept(),
+            "surface_crossing_count": self.crossings.count(),
         })
     }
 }

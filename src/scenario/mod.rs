@@ -10,6 +10,7 @@
 //! [`Overrides`]).
 
 mod build;
+mod events;
 mod flight;
 mod manoeuvre;
 mod metrics;
@@ -21,6 +22,7 @@ mod signal;
 mod transition;
 mod writer;
 
+pub use events::{EVENT_CAPACITY, EventLog};
 pub use flight::{FLIGHT_BUFFER_CAPACITY, Flight, LOOPS};
 pub use manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
 pub use metrics::{TURN_WINDOW_CAPACITY, TrackMetrics, TurnSample, TurnTrack, fit_circle};
