@@ -518,3 +518,56 @@ fn a_data_error_is_a_run_error_naming_the_file_and_the_column() {
         other => panic!("expected an unknown kind, got {other:?}"),
     }
 }
+
+/// Runs `acutus ARGS` and fails (instead of hanging) if it has not exited after `limit`.
+fn acutus_within(args: &[&OsStr], limit: std::time::Duration) -> Output {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_acutus"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("acutus {args:?} still running after {limit:?}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn plot_of_columns_spanning_the_whole_f64_range_ends() {
+    use acutus::output::schema;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("summary.json"),
+        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
+    )
+    .unwrap();
+    let mut csv = format!("{}\n", schema::STATE_COLUMNS.join(","));
+    // x and z from -1e308 to 1e308 (max - min overflows), a NaN and an infinity in y.
+    for (t, v, y) in [
+        (0.0, "-1e308", "0"),
+        (1.0, "1e308", "NaN"),
+        (2.0, "0", "inf"),
+    ] {
+        let mut row = vec!["0".to_string(); 14];
+        row[0] = format!("{t}");
+        row[1] = v.into();
+        row[2] = y.into();
+        row[3] = v.into();
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    std::fs::write(dir.path().join("s.csv"), csv).unwrap();
+    let o = acutus_within(
+        &[OsStr::new("plot"), dir.path().as_os_str()],
+        std::time::Duration::from_secs(60),
+    );
+    assert_ok(&o);
+    assert!(dir.path().join("plots/s-path.svg").is_file());
+}

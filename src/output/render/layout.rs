@@ -1,6 +1,10 @@
 //! Where things go in a panel: the axis ranges (padded data spans, equal scales for tracks)
 //! and the corner of the legend, chosen where it hides no data or given room above the data
 //! (below it on a depth axis); and the text of tick labels.
+//!
+//! Every range handed to the backend passes [`finite_range`]: finite, ordered, no wider than
+//! [`MAX_ABS`] either side and at least a millionth of its magnitude wide, so the backend's
+//! tick search (which loops until a tick spacing fits) always ends.
 
 use super::LEGEND_FONT;
 use crate::output::figures::{Panel, YAxis};
@@ -22,20 +26,43 @@ pub(super) fn tick(v: f64, span: f64) -> String {
     if s == "-0" { "0".to_owned() } else { s }
 }
 
+/// The largest magnitude an axis reaches: a quarter of `f64::MAX`, so a span (`hi − lo`) and
+/// the padding and legend room added to it stay finite.
+pub(super) const MAX_ABS: f64 = f64::MAX / 4.0;
+
+/// `[lo, hi]` as an axis the backend can tick: NaN or reversed bounds give `[-1, 1]`, each
+/// bound is clamped to ±[`MAX_ABS`], and a span below a millionth of the values' magnitude
+/// (or of 1) is opened to that width around its middle. Computed without overflow.
+pub(crate) fn finite_range((lo, hi): (f64, f64)) -> (f64, f64) {
+    if lo.is_nan() || hi.is_nan() || lo > hi {
+        return (-1.0, 1.0);
+    }
+    let (lo, hi) = (lo.clamp(-MAX_ABS, MAX_ABS), hi.clamp(-MAX_ABS, MAX_ABS));
+    let min_half = 0.5e-6 * lo.abs().max(hi.abs()).max(1.0);
+    // Halves first: (hi − lo) / 2 cannot overflow after the clamp, but stay with the rule.
+    let (mid, half) = (lo / 2.0 + hi / 2.0, hi / 2.0 - lo / 2.0);
+    if half >= min_half {
+        return (lo, hi);
+    }
+    (mid - min_half, mid + min_half)
+}
+
 /// `[lo, hi]` widened by `pad` of its span on each side; a flat range is opened around its
-/// value.
+/// value. Non-finite bounds (no finite data) give `[-1, 1]`; the result passes
+/// [`finite_range`].
 pub(super) fn padded((lo, hi): (f64, f64), pad: f64) -> (f64, f64) {
     if !lo.is_finite() || !hi.is_finite() {
         return (-1.0, 1.0);
     }
-    let span = hi - lo;
+    // Half the span, so values near ±f64::MAX do not overflow.
+    let half = hi / 2.0 - lo / 2.0;
     // Spans below 1e-6 of the plotted unit (m, deg, V, rpm) or of the values are rounding
     // noise (a roll of 1e-12 deg in a pitch step): drawn flat, not magnified to fill the panel.
-    if span <= 1e-6 * lo.abs().max(hi.abs()).max(1.0) {
+    if 2.0 * half <= 1e-6 * lo.abs().max(hi.abs()).max(1.0) {
         let d = (0.1 * lo.abs()).max(1.0);
-        return (lo - d, hi + d);
+        return finite_range((lo - d, hi + d));
     }
-    (lo - pad * span, hi + pad * span)
+    finite_range((lo - 2.0 * pad * half, hi + 2.0 * pad * half))
 }
 
 pub(super) fn data_span<'a>(points: impl Iterator<Item = &'a f64>) -> (f64, f64) {
@@ -63,21 +90,18 @@ pub(super) struct Ranges {
 /// data (below it on a depth axis).
 pub(super) fn ranges(panel: &Panel, w: f64, h: f64) -> Ranges {
     let all = || panel.series.iter().flat_map(|s| s.points.iter());
-    let mut xr = panel
-        .x_range
-        .unwrap_or_else(|| padded(data_span(all().map(|p| &p.0)), 0.04));
-    let mut yr = panel
-        .y_range
-        .unwrap_or_else(|| padded(data_span(all().map(|p| &p.1)), 0.06));
+    let mut xr = finite_range(
+        panel
+            .x_range
+            .unwrap_or_else(|| padded(data_span(all().map(|p| &p.0)), 0.04)),
+    );
+    let mut yr = finite_range(
+        panel
+            .y_range
+            .unwrap_or_else(|| padded(data_span(all().map(|p| &p.1)), 0.06)),
+    );
     if panel.equal_aspect {
-        let (sx, sy) = (xr.1 - xr.0, yr.1 - yr.0);
-        if sx / w > sy / h {
-            let grow = sx / w * h - sy;
-            yr = (yr.0 - grow / 2.0, yr.1 + grow / 2.0);
-        } else {
-            let grow = sy / h * w - sx;
-            xr = (xr.0 - grow / 2.0, xr.1 + grow / 2.0);
-        }
+        (xr, yr) = equal_scales(xr, yr, w, h);
     }
     let (legend_w, legend_h) = legend_size(panel);
     let (fw, fh) = ((legend_w / w).min(0.9), (legend_h / h).min(0.9));
@@ -105,9 +129,9 @@ pub(super) fn ranges(panel: &Panel, w: f64, h: f64) -> Ranges {
     let best = (0..4).min_by_key(|&i| counts[i]).unwrap_or(0);
     if counts[best] == 0 || panel.equal_aspect || panel.y_range.is_some() {
         return Ranges {
-            x: xr,
-            y: yr,
-            secondary: sr,
+            x: finite_range(xr),
+            y: finite_range(yr),
+            secondary: finite_range(sr),
             legend: corners[best].0.clone(),
         };
     }
@@ -124,10 +148,29 @@ pub(super) fn ranges(panel: &Panel, w: f64, h: f64) -> Ranges {
         SeriesLabelPosition::UpperRight
     };
     Ranges {
-        x: xr,
-        y: yr,
-        secondary: sr,
+        x: finite_range(xr),
+        y: finite_range(yr),
+        secondary: finite_range(sr),
         legend,
+    }
+}
+
+/// `xr` and `yr` with the narrower widened about its middle so that both axes have the same
+/// units per pixel on a `w` × `h` plotting area (halves, so nothing overflows).
+pub(super) fn equal_scales(
+    xr: (f64, f64),
+    yr: (f64, f64),
+    w: f64,
+    h: f64,
+) -> ((f64, f64), (f64, f64)) {
+    let (hx, hy) = (xr.1 / 2.0 - xr.0 / 2.0, yr.1 / 2.0 - yr.0 / 2.0);
+    let (mx, my) = (xr.0 / 2.0 + xr.1 / 2.0, yr.0 / 2.0 + yr.1 / 2.0);
+    if hx / w > hy / h {
+        let hy = (hx / w * h).min(MAX_ABS);
+        (xr, (my - hy, my + hy))
+    } else {
+        let hx = (hy / h * w).min(MAX_ABS);
+        ((mx - hx, mx + hx), yr)
     }
 }
 
@@ -193,4 +236,69 @@ mod tests {
         assert_eq!(tick(-0.0, 10.0), "0");
         assert_eq!(tick(-1e-12, 10.0), "0");
     }
+
+    /// The backend ticks only ranges whose span is finite and not lost in rounding.
+    fn assert_tickable((lo, hi): (f64, f64)) {
+        assert!(lo.is_finite() && hi.is_finite() && lo < hi, "{lo} {hi}");
+        let span = hi - lo;
+        assert!(span.is_finite(), "span of {lo} {hi}");
+        assert!(span >= 0.9e-6 * lo.abs().max(hi.abs()), "{lo} {hi}");
+    }
+
+    #[test]
+    fn ranges_stay_finite_for_any_data() {
+        let cases = [
+            (-1e308, 1e308),
+            (-f64::MAX, f64::MAX),
+            (1e308, 1e308),
+            (f64::NAN, 1.0),
+            (f64::NEG_INFINITY, f64::INFINITY),
+            (1e16, 1e16 + 2.0),
+            (0.0, 0.0),
+            (3.0, -3.0),
+        ];
+        for r in cases {
+            assert_tickable(finite_range(r));
+            assert_tickable(padded(r, 0.06));
+        }
+        // A span of ±1e308 overflows when subtracted; halves do not.
+        let (lo, hi) = padded((-1e308, 1e308), 0.06);
+        assert!(lo <= -1e308 / 4.0 && hi >= 1e308 / 4.0, "{lo} {hi}");
+    }
+
+    #[test]
+    fn a_panel_of_huge_values_gets_finite_ranges() {
+        use crate::output::figures::{Series, colour};
+        let s = Series::line(
+            "rudder",
+            colour(0),
+            vec![
+                (0.0, -1e308),
+                (1.0, 1e308),
+                (2.0, f64::NAN),
+                (3.0, f64::INFINITY),
+            ],
+        );
+        let mut p = Panel::new("t", "y", vec![s]);
+        for equal in [false, true] {
+            p.equal_aspect = equal;
+            let r = ranges(&p, 1000.0, 500.0);
+            assert_tickable(r.x);
+            assert_tickable(r.y);
+            assert_tickable(r.secondary);
+        }
+    }
+
+    #[test]
+    fn equal_scales_give_both_axes_the_same_units_per_pixel() {
+        for (xr, yr) in [((0.0, 10.0), (0.0, 1.0)), ((-1.0, 1.0), (5.0, 105.0))] {
+            let (w, h) = (900.0, 600.0);
+            let (x, y) = equal_scales(xr, yr, w, h);
+            let (ux, uy) = ((x.1 - x.0) / w, (y.1 - y.0) / h);
+            assert!((ux - uy).abs() <= 1e-12 * ux, "{ux} {uy}");
+            // The data's own range stays inside.
+            assert!(x.0 <= xr.0 && x.1 >= xr.1 && y.0 <= yr.0 && y.1 >= yr.1);
+        }
+    }
 }
+
