@@ -1,6 +1,7 @@
 //! Figures through the built binary: `acutus run --plot` and `acutus plot DIR` write PNG and
 //! SVG files that are valid, carry their title, axis labels and legend, and hold one line per
-//! expected series.
+//! expected series listed in a legend (a panel of one series has none); `--from`/`--to` draw
+//! a window and refuse a bad one; data near ±f64::MAX plots and ends.
 
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
@@ -159,7 +160,7 @@ fn zigzag_run_with_plot_writes_heading_and_track() {
     let (dir, o) = run_with_plot("data/scenarios/icinco2019/zigzag.toml");
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
-        stdout.contains("wrote 2 figure(s) as PNG and SVG"),
+        stdout.contains("wrote 3 figure(s) as PNG and SVG"),
         "stdout: {stdout}"
     );
     let plots = dir.path().join("plots");
@@ -185,7 +186,17 @@ fn zigzag_run_with_plot_writes_heading_and_track() {
                     "east y (m)",
                     "north x (m)",
                 ],
-                series: 1,
+                // one line, so no legend
+                series: 0,
+            },
+            Expect {
+                figure: "3d",
+                texts: &[
+                    "zigzag-icinco2019: track in 3-D with depth",
+                    "east y (m)",
+                    "depth z (m, down)",
+                ],
+                series: 0,
             },
         ],
     );
@@ -207,8 +218,8 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
                 figure: "inputs",
                 texts: &[
                     "water-to-air: inputs",
-                    "thruster voltage V (V)",
-                    "deflection δ (deg)",
+                    // one thruster: its axis names it
+                    "main V (V)",
                     "rotor speed ω (rpm)",
                     "main V",
                     // The two flaps move together: one line for both.
@@ -216,9 +227,10 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
                     "front left ω",
                     "back right ω",
                     in_air,
+                    "hold at the surface, arms extend (23.4-25.9 s)",
                 ],
-                // main; the flaps; four rotors
-                series: 6,
+                // main, listed with the shadings; four rotors; the flaps alone, unlisted
+                series: 5,
             },
             Expect {
                 figure: "altitude",
@@ -229,13 +241,13 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
                     "altitude reference (climb)",
                     "water surface z = 0",
                 ],
-                // altitude, its reference in the flight phase, the surface, ζ
-                series: 4,
+                // altitude, its reference in the flight phase, the surface; ζ alone below
+                series: 3,
             },
             Expect {
                 figure: "path",
                 texts: &[
-                    "water-to-air: path in the x-z plane",
+                    "water-to-air: path seen from the side",
                     "north x (m)",
                     "altitude −z (m, up)",
                 ],
@@ -245,13 +257,16 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
             Expect {
                 figure: "states",
                 texts: &[
-                    "water-to-air: position and pitch",
-                    "north x (m)",
+                    "water-to-air: position and attitude",
+                    "north x, east y (m)",
                     "depth z (m, down)",
-                    "pitch θ (deg)",
+                    "roll φ, pitch θ, heading ψ (deg)",
+                    "east y",
+                    "heading ψ",
                     in_air,
                 ],
-                series: 3,
+                // x, y; roll, pitch, heading; depth alone
+                series: 5,
             },
         ],
     );
@@ -273,8 +288,9 @@ fn a_transition_plot_draws_the_altitude_reference_as_the_csv_holds_it() {
     assert_eq!(references.len(), 1, "one reference line");
     let line = &references[0];
     let (first, last) = (line[0], line[line.len() - 1]);
-    // Pixel y grows downwards: the reference descends by 4.5 m, a large part of the axis.
-    assert!(last.1 - first.1 > 100, "{first:?} -> {last:?}");
+    // Pixel y grows downwards: the reference descends by 4.5 m, a large part of the axis (of
+    // the upper panel; ζ has the lower one).
+    assert!(last.1 - first.1 > 50, "{first:?} -> {last:?}");
     // The line spans the descent phase only (the column is NaN outside the flight phase),
     // not the whole 40 s run: it ends well before the right edge.
     let right = polylines(&svg)
@@ -384,8 +400,12 @@ fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
         &[
             Expect {
                 figure: "diameter",
-                texts: &["rudder angle δ (deg)", "steady turning diameter (m)"],
-                series: 1,
+                texts: &[
+                    "rudder angle δ (deg)",
+                    "steady turning diameter (m)",
+                    "left out: δ = 5 deg (no full steady turn in the run, so no diameter)",
+                ],
+                series: 0,
             },
             Expect {
                 figure: "tracks",
@@ -394,12 +414,17 @@ fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
             },
             Expect {
                 figure: "depth",
-                texts: &["north x (m)", "depth z (m, down)"],
+                texts: &["time t (s)", "depth z (m, down)", "descent"],
                 series: cases.len(),
             },
             Expect {
                 figure: "3d",
-                texts: &["east y (m)", "north x (m)", "depth z (m, down)"],
+                texts: &[
+                    "east y (m)",
+                    "north x (m)",
+                    "depth z (m, down)",
+                    "the first 2 turns of each case",
+                ],
                 series: cases.len(),
             },
         ],

@@ -13,9 +13,7 @@ mod transition;
 mod underwater;
 
 pub use samples::MAX_POINTS_PER_SERIES;
-pub(crate) use spec::{
-    Body, Colour, Figure, Panel, Secondary, Series, Shading, Track3d, YAxis, colour,
-};
+pub(crate) use spec::{Body, Colour, Figure, Panel, Series, Shading, Track3d, YAxis, colour};
 
 use super::OutputError;
 use super::run::{CaseColumns, CaseData, RunData, RunDataError};
@@ -84,25 +82,26 @@ fn panel_figure(stem: String, title: String, panels: Vec<Panel>) -> Figure {
     Figure {
         stem,
         title,
+        notes: Vec::new(),
         size: (WIDE.0, height),
         body: Body::Panels(panels),
     }
 }
 
-/// Tracks seen from above: north x vs east y; with `equal`, both axes alike in a near-square
-/// figure.
-fn track_figure(stem: String, title: String, series: Vec<Series>, equal: bool) -> Figure {
-    let mut p = Panel::new(EAST, NORTH, series);
-    p.equal_aspect = equal;
+/// Tracks seen from above, north up: north x vs east y, both axes to the same scale, in a
+/// near-square figure.
+fn track_figure(stem: String, title: String, series: Vec<Series>) -> Figure {
     Figure {
         stem,
         title,
-        size: if equal { (1000, 940) } else { WIDE },
-        body: Body::Panels(vec![p]),
+        notes: Vec::new(),
+        size: (1000, 940),
+        body: Body::Panels(vec![Panel::new(EAST, NORTH, series).equal()]),
     }
 }
 
-/// The path in the x-z plane, −z vs north x, under the vertical axis title `y_desc`.
+/// The path seen from the side, −z vs north x with both axes to the same scale, under the
+/// vertical axis title `y_desc`.
 fn xz_path_panel(case: &CaseData, y_desc: &str, colour_index: usize) -> Panel {
     let c = &case.columns;
     let height = negated(c.col(schema::Z_M));
@@ -111,7 +110,7 @@ fn xz_path_panel(case: &CaseData, y_desc: &str, colour_index: usize) -> Panel {
         colour(colour_index),
         path(c.col(schema::X_M), &height),
     );
-    Panel::new(NORTH, y_desc, vec![series])
+    Panel::new(NORTH, y_desc, vec![series]).equal()
 }
 
 /// `<case>-path`: depth z (m, down) vs north x.
@@ -136,7 +135,7 @@ fn actuator_lines(
         .into_iter()
         .enumerate()
         .map(|(k, (name, c))| {
-            Series::line(
+            Series::measured(
                 format!("{} {symbol}", pretty(&name)),
                 colour(first + k),
                 time_series(t, |i| c[i]),
@@ -166,3 +165,6 @@ fn water_surface((x0, x1): (f64, f64)) -> Series {
         )
     }
 }
+
+#[cfg(test)]
+pub(crate) mod tests;

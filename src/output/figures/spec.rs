@@ -1,6 +1,11 @@
 //! What a figure is, independent of the backend that draws it: a titled figure of stacked
 //! panels or one 3-D box, its series (points already thinned, in the plotted units), their
 //! colours and labels, and the axis options. `output::render` draws these; it adds no data.
+//!
+//! A panel's legend lists [`Panel::legend_entries`]: none for a single series (unless its
+//! label says it is zero throughout), a shading only where [`Shading::in_legend`] is set (once
+//! per figure). A figure's [`Figure::notes`] say what it leaves out (a case without a steady
+//! turn, turns after the first two, the time outside `--from`/`--to`).
 
 /// A colour as 8-bit sRGB.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,6 +29,10 @@ pub(crate) const REFERENCE: Colour = Colour(40, 40, 40);
 pub(crate) const SURFACE: Colour = Colour(120, 170, 220);
 /// Shading of the time in air.
 pub(crate) const AIR_SHADE: Colour = Colour(205, 225, 245);
+/// Shading of a hold at the surface (arms moving).
+pub(crate) const HOLD_SHADE: Colour = Colour(250, 215, 160);
+/// Appended to the label of a series that is 0 at every sample.
+pub(crate) const ZERO: &str = " (0 throughout)";
 
 /// The `i`-th colour of the palette (cycling).
 pub(crate) fn colour(i: usize) -> Colour {
@@ -36,6 +45,8 @@ pub(crate) struct Figure {
     pub stem: String,
     /// The title above the chart.
     pub title: String,
+    /// Lines under the title: what the figure leaves out, and why.
+    pub notes: Vec<String>,
     /// Width and height, px.
     pub size: (u32, u32),
     /// What is drawn under the title.
@@ -84,13 +95,12 @@ pub(crate) struct Panel {
     pub x_range: Option<(f64, f64)>,
     /// Fixed y range, else from the data.
     pub y_range: Option<(f64, f64)>,
-    /// A series against a second vertical axis on the right.
-    pub secondary: Option<Secondary>,
-    /// Shaded x intervals.
-    pub shading: Option<Shading>,
+    /// Shaded x intervals, in drawing order.
+    pub shading: Vec<Shading>,
 }
 
 /// Shaded intervals of the horizontal axis, under the series.
+#[derive(Clone)]
 pub(crate) struct Shading {
     /// The legend label.
     pub label: String,
@@ -98,16 +108,8 @@ pub(crate) struct Shading {
     pub colour: Colour,
     /// The `[x0, x1]` intervals.
     pub intervals: Vec<(f64, f64)>,
-}
-
-/// A series drawn against a second vertical axis.
-pub(crate) struct Secondary {
-    /// The right axis title, with its unit.
-    pub y_desc: String,
-    /// The right axis range.
-    pub range: (f64, f64),
-    /// The line.
-    pub series: Series,
+    /// Listed in this panel's legend (one panel of a figure lists it).
+    pub in_legend: bool,
 }
 
 /// One line. 2-D points are `(x, y)`; the 3-D track uses `points3`.
@@ -139,6 +141,20 @@ impl Series {
         }
     }
 
+    /// A measured series whose label says when it is 0 at every sample (see [`ZERO`]).
+    pub fn measured(label: impl Into<String>, colour: Colour, points: Vec<(f64, f64)>) -> Self {
+        let mut label = label.into();
+        if !points.is_empty() && points.iter().all(|p| p.1 == 0.0) {
+            label.push_str(ZERO);
+        }
+        Series::line(label, colour, points)
+    }
+
+    /// The series is 0 at every sample (its label says so).
+    pub fn is_zero(&self) -> bool {
+        self.label.ends_with(ZERO)
+    }
+
     /// A reference or setpoint: thin and dark, drawn over the measured series so both stay
     /// visible where they coincide.
     pub fn reference(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
@@ -160,8 +176,24 @@ impl Panel {
             equal_aspect: false,
             x_range: None,
             y_range: None,
-            secondary: None,
-            shading: None,
+            shading: Vec::new(),
+        }
+    }
+
+    /// The labels of the legend, in order: the listed shadings, then the series. Empty when
+    /// that would be one series only, unless the series is zero throughout (the legend says
+    /// so).
+    pub fn legend_entries(&self) -> Vec<&str> {
+        let entries: Vec<&str> = self
+            .shading
+            .iter()
+            .filter(|s| s.in_legend)
+            .map(|s| s.label.as_str())
+            .chain(self.series.iter().map(|s| s.label.as_str()))
+            .collect();
+        match (entries.len(), self.series.first()) {
+            (1, Some(s)) if !s.is_zero() => Vec::new(),
+            _ => entries,
         }
     }
 
@@ -175,5 +207,22 @@ impl Panel {
     pub fn over(mut self, t: &[f64]) -> Self {
         self.x_range = Some((t[0], t[t.len() - 1]));
         self
+    }
+
+    /// Both axes drawn to the same scale (a track from above or from the side).
+    pub fn equal(mut self) -> Self {
+        self.equal_aspect = true;
+        self
+    }
+}
+
+impl Figure {
+    /// The panels of a figure of panels (none for a 3-D figure).
+    #[cfg(test)]
+    pub fn panels(&self) -> &[Panel] {
+        match &self.body {
+            Body::Panels(p) => p,
+            Body::Track3d(_) => &[],
+        }
     }
 }

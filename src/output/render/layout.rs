@@ -79,8 +79,6 @@ pub(super) struct Ranges {
     pub x: (f64, f64),
     /// The vertical axis.
     pub y: (f64, f64),
-    /// The secondary vertical axis (0 to 1 when there is none).
-    pub secondary: (f64, f64),
     /// The legend's corner.
     pub legend: SeriesLabelPosition,
 }
@@ -117,8 +115,7 @@ pub(super) fn ranges(panel: &Panel, w: f64, h: f64) -> Ranges {
         (SeriesLabelPosition::LowerRight, 1.0 - fw, 1.0, 0.0, fh),
         (SeriesLabelPosition::LowerLeft, 0.0, fw, 0.0, fh),
     ];
-    let mut sr = panel.secondary.as_ref().map_or((0.0, 1.0), |sec| sec.range);
-    let normalised = normalised_samples(panel, xr, yr, sr);
+    let normalised = normalised_samples(panel, xr, yr);
     let count = |&(_, x0, x1, y0, y1): &(SeriesLabelPosition, f64, f64, f64, f64)| {
         normalised
             .iter()
@@ -127,30 +124,29 @@ pub(super) fn ranges(panel: &Panel, w: f64, h: f64) -> Ranges {
     };
     let counts: Vec<usize> = corners.iter().map(count).collect();
     let best = (0..4).min_by_key(|&i| counts[i]).unwrap_or(0);
-    if counts[best] == 0 || panel.equal_aspect || panel.y_range.is_some() {
+    if counts[best] == 0
+        || panel.equal_aspect
+        || panel.y_range.is_some()
+        || panel.legend_entries().is_empty()
+    {
         return Ranges {
             x: finite_range(xr),
             y: finite_range(yr),
-            secondary: finite_range(sr),
             legend: corners[best].0.clone(),
         };
     }
-    // Both vertical axes grow alike, so the secondary series also leaves the room free.
     let grow = 1.0 / (1.0 - fh.min(0.5));
     let legend = if panel.y_axis == YAxis::Depth {
         // Below the data: a depth axis should not reach into the air.
         yr.0 = yr.1 - (yr.1 - yr.0) * grow;
-        sr.0 = sr.1 - (sr.1 - sr.0) * grow;
         SeriesLabelPosition::LowerRight
     } else {
         yr.1 = yr.0 + (yr.1 - yr.0) * grow;
-        sr.1 = sr.0 + (sr.1 - sr.0) * grow;
         SeriesLabelPosition::UpperRight
     };
     Ranges {
         x: finite_range(xr),
         y: finite_range(yr),
-        secondary: finite_range(sr),
         legend,
     }
 }
@@ -176,13 +172,7 @@ pub(super) fn equal_scales(
 
 /// The legend box's size, px, estimated from its longest label and its number of entries.
 fn legend_size(panel: &Panel) -> (f64, f64) {
-    let mut labels: Vec<&str> = panel.series.iter().map(|s| s.label.as_str()).collect();
-    if let Some(sec) = &panel.secondary {
-        labels.push(&sec.series.label);
-    }
-    if let Some(shading) = &panel.shading {
-        labels.push(&shading.label);
-    }
+    let labels = panel.legend_entries();
     let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
     let w = 60.0 + 0.6 * LEGEND_FONT as f64 * chars as f64;
     let h = 20.0 + labels.len() as f64 * (LEGEND_FONT as f64 + 8.0);
@@ -191,12 +181,7 @@ fn legend_size(panel: &Panel) -> (f64, f64) {
 
 /// The lines of the panel sampled every 1 % of the panel size, in the unit square of
 /// the ranges, to find a corner where the legend hides no data.
-fn normalised_samples(
-    panel: &Panel,
-    xr: (f64, f64),
-    yr: (f64, f64),
-    sr: (f64, f64),
-) -> Vec<(f64, f64)> {
+fn normalised_samples(panel: &Panel, xr: (f64, f64), yr: (f64, f64)) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
     let mut add = |points: &[(f64, f64)], yr: (f64, f64)| {
         let unit = |&(x, y): &(f64, f64)| ((x - xr.0) / (xr.1 - xr.0), (y - yr.0) / (yr.1 - yr.0));
@@ -217,9 +202,6 @@ fn normalised_samples(
     };
     for s in &panel.series {
         add(&s.points, yr);
-    }
-    if let Some(sec) = &panel.secondary {
-        add(&sec.series.points, sr);
     }
     out
 }
@@ -285,7 +267,6 @@ mod tests {
             let r = ranges(&p, 1000.0, 500.0);
             assert_tickable(r.x);
             assert_tickable(r.y);
-            assert_tickable(r.secondary);
         }
     }
 
@@ -301,4 +282,3 @@ mod tests {
         }
     }
 }
-

@@ -29,6 +29,8 @@ const Y_LABEL_AREA: u32 = 96;
 const TICK_FONT: u32 = 17;
 const DESC_FONT: u32 = 20;
 const LEGEND_FONT: u32 = 17;
+/// The notes under a figure's title.
+const NOTE_FONT: u32 = 17;
 /// Axis lines and their ticks.
 const AXIS: RGBColor = RGBColor(60, 60, 60);
 
@@ -180,7 +182,22 @@ fn draw_figure<DB: DrawingBackend>(
     // FontDesc::style keeps the regular glyphs (plotters 0.3.7); a new FontDesc loads bold.
     let title =
         TextStyle::from(FontDesc::new(FontFamily::SansSerif, 26.0, FontStyle::Bold)).color(&BLACK);
-    let body = root.margin(8, 0, 0, 0).titled(&fig.title, title)?;
+    let mut body = root.margin(8, 0, 0, 0).titled(&fig.title, title)?;
+    if !fig.notes.is_empty() {
+        let note = TextStyle::from((FONT, NOTE_FONT).into_font())
+            .color(&RGBColor(70, 70, 70))
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        let x = body.dim_in_pixel().0 as i32 / 2;
+        for (k, line) in fig.notes.iter().enumerate() {
+            body.draw(&Text::new(
+                line.as_str(),
+                (x, k as i32 * (NOTE_FONT as i32 + 6)),
+                note.clone(),
+            ))?;
+        }
+        let used = fig.notes.len() as u32 * (NOTE_FONT + 6) + 4;
+        body = body.margin(used, 0, 0, 0);
+    }
     match &fig.body {
         Body::Panels(panels) => {
             let areas = body.split_evenly((panels.len(), 1));
@@ -211,55 +228,24 @@ fn draw_panel<DB: DrawingBackend>(
     p: &Panel,
     lines: Lines,
 ) -> DrawResult<DB> {
-    let right = if p.secondary.is_some() {
-        Y_LABEL_AREA
-    } else {
-        0
-    };
     let (w, h) = area.dim_in_pixel();
     let plot_w = w
-        .saturating_sub(MARGIN + MARGIN_RIGHT + Y_LABEL_AREA + right)
+        .saturating_sub(MARGIN + MARGIN_RIGHT + Y_LABEL_AREA)
         .max(50) as f64;
     let plot_h = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(50) as f64;
     let r = layout::ranges(p, plot_w, plot_h);
     let y_labels = ((plot_h / 45.0) as usize).clamp(3, 10);
-    let chart = ChartBuilder::on(area)
+    let mut chart = ChartBuilder::on(area)
         .margin(MARGIN)
         .margin_right(MARGIN_RIGHT)
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA)
-        .right_y_label_area_size(right)
         .build_cartesian_2d(r.x.0..r.x.1, r.y.0..r.y.1)?;
-    match &p.secondary {
-        None => {
-            let mut chart = chart;
-            draw_primary(&mut chart, p, &r, y_labels, lines)?;
-            draw_legend(&mut chart, r.legend)
-        }
-        Some(sec) => {
-            // The secondary coordinates take the right label area only if set before the
-            // mesh is drawn; after, the primary axis would label both sides.
-            let sr = r.secondary;
-            let mut chart = chart.set_secondary_coord(r.x.0..r.x.1, sr.0..sr.1);
-            draw_primary(&mut chart, p, &r, y_labels, lines)?;
-            let sspan = sr.1 - sr.0;
-            let s_fmt = |v: &f64| tick(*v, sspan);
-            chart
-                .configure_secondary_axes()
-                .y_desc(sec.y_desc.as_str())
-                .axis_desc_style((FONT, DESC_FONT))
-                .label_style((FONT, TICK_FONT))
-                .y_label_formatter(&s_fmt)
-                .y_labels(y_labels)
-                .axis_style(AXIS)
-                .draw()?;
-            let s = &sec.series;
-            chart
-                .draw_secondary_series(line_elements(&s.points, line_style(s), lines))?
-                .label(s.label.as_str())
-                .legend(legend_line(s));
-            draw_legend(&mut chart, r.legend)
-        }
+    draw_primary(&mut chart, p, &r, y_labels, lines)?;
+    if p.legend_entries().is_empty() {
+        Ok(())
+    } else {
+        draw_legend(&mut chart, r.legend)
     }
 }
 
@@ -294,18 +280,20 @@ fn draw_primary<'a, DB: DrawingBackend + 'a>(
         .light_line_style(RGBColor(240, 240, 240))
         .axis_style(AXIS)
         .draw()?;
-    if let Some(shading) = &p.shading {
+    for shading in &p.shading {
         let style = rgb(shading.colour).mix(0.7).filled();
         let (y0, y1) = r.y;
-        chart
-            .draw_series(
-                shading
-                    .intervals
-                    .iter()
-                    .map(|&(a, b)| Rectangle::new([(a, y0), (b, y1)], style)),
-            )?
-            .label(shading.label.as_str())
-            .legend(move |(x, y)| Rectangle::new([(x, y - 7), (x + 24, y + 7)], style));
+        let drawn = chart.draw_series(
+            shading
+                .intervals
+                .iter()
+                .map(|&(a, b)| Rectangle::new([(a, y0), (b, y1)], style)),
+        )?;
+        if shading.in_legend {
+            drawn
+                .label(shading.label.as_str())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 7), (x + 24, y + 7)], style));
+        }
     }
     for s in &p.series {
         chart
@@ -394,7 +382,10 @@ fn draw_track3d<DB: DrawingBackend>(
             .label(s.label.as_str())
             .legend(legend_line(s));
     }
-    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+    if track.series.len() > 1 {
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    }
+    Ok(())
 }
 
 fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
