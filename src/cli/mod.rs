@@ -57,9 +57,9 @@ pub enum Command {
     ///
     /// The figures depend on the scenario kind (zigzag: heading and rudder, track; turning
     /// circle: steady diameter, tracks; transition: inputs, altitude, path, states; ...); see
-    /// docs/output.md.
+    /// docs/output.md. --from and --to draw a time window of the run only.
     #[command(
-        after_help = "Examples:\n  acutus run data/scenarios/zigzag.toml && acutus plot out/zigzag\n  acutus plot out/tc --quiet\n\nExit codes: 0 success, 2 missing or invalid summary.json or CSV, or I/O."
+        after_help = "Examples:\n  acutus run data/scenarios/zigzag.toml && acutus plot out/zigzag\n  acutus plot out/zigzag --from 10 --to 20\n  acutus plot out/tc --quiet\n\nExit codes: 0 success, 2 missing or invalid summary.json or CSV, or I/O."
     )]
     Plot(PlotArgs),
     /// Reproduce every figure of the paper (Fig. 6-10) on both vehicle configurations, with the
@@ -125,6 +125,22 @@ pub struct RunArgs {
     /// After the run, draw its figures into DIR/plots (as `acutus plot DIR`).
     #[arg(long)]
     pub plot: bool,
+    /// With --plot: draw from this time on, s (as `acutus plot --from`).
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        requires = "plot",
+        allow_negative_numbers = true
+    )]
+    pub from: Option<f64>,
+    /// With --plot: draw up to this time, s (as `acutus plot --to`).
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        requires = "plot",
+        allow_negative_numbers = true
+    )]
+    pub to: Option<f64>,
 }
 
 /// Arguments of `acutus check`.
@@ -222,6 +238,12 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let window = crate::output::plot::TimeWindow {
+        from_s: a.from,
+        to_s: a.to,
+    };
+    // A window that cannot be right fails before the run, not after it.
+    window.check().map_err(|e| CliError::Acutus(e.into()))?;
     let overrides = scenario_overrides(a.vehicle, a.dt);
     let scenario = Scenario::load(&a.scenario, &overrides)?;
     let dir = a
@@ -249,7 +271,7 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         writeln!(out, "wrote {}", dir.display())?;
     }
     if a.plot {
-        let figures = plot::draw(&dir)?;
+        let figures = plot::draw(&dir, &window)?;
         if !a.quiet {
             plot::report(&dir, &figures, out)?;
         }

@@ -1,7 +1,7 @@
 //! `acutus plot DIR`: the figures of a finished run, drawn from its summary.json and CSVs.
 
 use super::CliError;
-use crate::output::plot::{WrittenFigure, plot_dir};
+use crate::output::plot::{TimeWindow, WrittenFigure, plot_dir_window};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -13,19 +13,29 @@ pub struct PlotArgs {
     /// Print nothing on success.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Draw from this time on, s (within the run, less than --to).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub from: Option<f64>,
+    /// Draw up to this time, s (within the run).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub to: Option<f64>,
 }
 
 pub(super) fn plot(a: PlotArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let figures = draw(&a.dir)?;
+    let window = TimeWindow {
+        from_s: a.from,
+        to_s: a.to,
+    };
+    let figures = draw(&a.dir, &window)?;
     if !a.quiet {
         report(&a.dir, &figures, out)?;
     }
     Ok(())
 }
 
-/// Draws the figures of the run in `dir` into `dir/plots`.
-pub(super) fn draw(dir: &Path) -> Result<Vec<WrittenFigure>, CliError> {
-    plot_dir(dir).map_err(|e| CliError::Acutus(e.into()))
+/// Draws the figures of the run in `dir` into `dir/plots`, over `window`.
+pub(super) fn draw(dir: &Path, window: &TimeWindow) -> Result<Vec<WrittenFigure>, CliError> {
+    plot_dir_window(dir, window).map_err(|e| CliError::Acutus(e.into()))
 }
 
 /// The one line printed after plotting.

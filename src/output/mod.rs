@@ -70,6 +70,17 @@ pub enum OutputError {
         /// The name given.
         name: String,
     },
+    /// A time window of the figures (`--from`, `--to`) that is not finite, not ordered, not
+    /// within the run, or holds no sample.
+    #[error("{flag} must be {constraint}, got {value}")]
+    Window {
+        /// The flag (`--from`, `--to`).
+        flag: &'static str,
+        /// What it must be.
+        constraint: String,
+        /// The value given, in s.
+        value: f64,
+    },
     /// A row handed to the [`CsvRecorder`] does not fit its header.
     #[error("{}: cannot write a row of {numbers} numbers under {columns} columns", path.display())]
     RowWidth {

@@ -260,6 +260,15 @@ impl CaseColumns {
         })
     }
 
+    /// Keeps the rows whose time is in `from..=to` (`acutus plot --from --to`).
+    pub fn retain_window(&mut self, (from, to): (f64, f64)) {
+        let keep: Vec<bool> = self.t().iter().map(|&t| t >= from && t <= to).collect();
+        for column in &mut self.columns {
+            let mut k = keep.iter();
+            column.retain(|_| k.next().copied().unwrap_or(false));
+        }
+    }
+
     /// The time column [`schema::T_S`].
     pub fn t(&self) -> &[f64] {
         self.col(schema::T_S)

@@ -596,3 +596,76 @@ fn plot_of_columns_spanning_the_whole_f64_range_ends() {
     assert_ok(&o);
     assert!(dir.path().join("plots/s-path.svg").is_file());
 }
+
+#[test]
+fn plot_from_to_draws_the_window_and_refuses_a_bad_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().as_os_str();
+    let o = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/zigzag.toml"),
+        OsStr::new("-o"),
+        d,
+        OsStr::new("-q"),
+        OsStr::new("--plot"),
+        OsStr::new("--from"),
+        OsStr::new("10"),
+        OsStr::new("--to"),
+        OsStr::new("20"),
+    ]);
+    assert_ok(&o);
+    let svg = read_svg(&dir.path().join("plots/zigzag-heading.svg"));
+    assert!(svg.contains("t = 10 to 20 s of a run from 0 to 100 s"));
+    for (args, message) in [
+        (
+            ["--from", "20", "--to", "10"],
+            "error: --from must be less than --to (10 s), got 20",
+        ),
+        (
+            ["--from", "-5", "--to", "10"],
+            "error: --from must be within the run, 0 to 100 s, got -5",
+        ),
+        (
+            ["--from", "1", "--to", "1e9"],
+            "error: --to must be within the run, 0 to 100 s, got 1000000000",
+        ),
+        (
+            ["--from", "1", "--to", "inf"],
+            "error: --to must be a finite time in s, got inf",
+        ),
+    ] {
+        let mut all = vec![OsStr::new("plot"), d, OsStr::new("-q")];
+        all.extend(args.iter().map(OsStr::new));
+        let o = acutus(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+    // A bad window fails before the run: nothing is written.
+    let fresh = dir.path().join("fresh");
+    let o = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/zigzag.toml"),
+        OsStr::new("-o"),
+        fresh.as_os_str(),
+        OsStr::new("--plot"),
+        OsStr::new("--from"),
+        OsStr::new("nan"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--from must be a finite time in s, got NaN")
+    );
+    assert!(!fresh.exists());
+    // --from needs --plot.
+    let o = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/zigzag.toml"),
+        OsStr::new("-o"),
+        fresh.as_os_str(),
+        OsStr::new("--from"),
+        OsStr::new("1"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!fresh.exists());
+}
