@@ -1,6 +1,9 @@
 //! `acutus reproduce`: every figure of the Acutus paper on both vehicle configurations, the
 //! figures as PNG/SVG, the CSVs, and a Markdown report setting the metrics beside the paper's
 //! numbers, with the measured effect of each correction applied alone.
+//!
+//! The report links every figure it rests on (paths relative to the report) and writes no
+//! "NaN": a metric that does not exist says why ("no full turn", "no overshoot").
 
 use crate::Error;
 use crate::config::{Overrides, Source, VehicleConfig};
@@ -139,8 +142,66 @@ pub fn corrections(data: &Path) -> Result<Vec<CorrectionRow>, Error> {
     Ok(out)
 }
 
-/// A paper figure's runs: its label, the as-published cases (if it has them) and the corrected.
-type FigureRuns = (&'static str, Option<Vec<CaseResult>>, Vec<CaseResult>);
+/// One configuration's run of a paper figure: its cases, and its figures' PNG files relative
+/// to the report.
+struct Runs {
+    cases: Vec<CaseResult>,
+    figures: Vec<PathBuf>,
+}
+
+/// A paper figure's runs: its label, the as-published run (if it has one) and the corrected.
+type FigureRuns = (&'static str, Option<Runs>, Runs);
+
+/// `v` with `decimals`, or `missing` when it is not a number (the metric does not exist).
+fn fixed(v: f64, decimals: usize, missing: &str) -> String {
+    if v.is_finite() {
+        format!("{v:.decimals$}")
+    } else {
+        missing.to_owned()
+    }
+}
+
+/// Why each column of the corrections table can be empty.
+const MISSING: [&str; 6] = [
+    "no reversal",
+    "no overshoot",
+    "-",
+    "-",
+    "no full turn",
+    "no full turn",
+];
+
+/// The decimals of each column of the corrections table.
+const DECIMALS: [usize; 6] = [2, 2, 2, 3, 2, 3];
+
+/// One row of the corrections table in Markdown, with the words of [`MISSING`] for the
+/// metrics that do not exist.
+pub fn correction_cells(r: &[f64; 6]) -> String {
+    (0..6)
+        .map(|k| fixed(r[k], DECIMALS[k], MISSING[k]))
+        .collect::<Vec<_>>()
+        .join(" | ")
+}
+
+/// A line linking `figures` under `label`: `label: [stem](path), ...`.
+fn figure_links(label: &str, figures: &[PathBuf]) -> String {
+    let links: Vec<String> = figures
+        .iter()
+        .map(|f| {
+            let stem = f.file_stem().and_then(|s| s.to_str()).unwrap_or("figure");
+            format!("[{stem}]({})", f.display().to_string().replace('\\', "/"))
+        })
+        .collect();
+    format!("{label}: {}", links.join(", "))
+}
+
+/// The figure links of a paper figure's runs, one line per configuration.
+fn links_of(md: &mut String, (_, published, corrected): &FigureRuns) {
+    if let Some(p) = published {
+        let _ = writeln!(md, "- {}", figure_links("as published", &p.figures));
+    }
+    let _ = writeln!(md, "- {}\n", figure_links("corrected", &corrected.figures));
+}
 
 /// Paper figure, scenario file (relative to `data/scenarios`), for each configuration.
 const RUNS: [(&str, &str, &str); 6] = [
@@ -168,7 +229,9 @@ const RUNS: [(&str, &str, &str); 6] = [
     ),
 ];
 
-fn run_one(data: &Path, rel: &str, dir: &Path, published: bool) -> Result<Vec<CaseResult>, Error> {
+/// Runs `rel` into `out/sub` (CSVs, summary.json, plots).
+fn run_one(data: &Path, rel: &str, out: &Path, sub: &Path, published: bool) -> Result<Runs, Error> {
+    let dir = &out.join(sub);
     // A scenario outside icinco2019/ run for the published configuration (the paper's Fig. 10:
     // its inputs are not in the reference) flies the as-published vehicle instead.
     let vehicle = (published && !rel.starts_with("icinco2019/"))
@@ -179,11 +242,16 @@ fn run_one(data: &Path, rel: &str, dir: &Path, published: bool) -> Result<Vec<Ca
     };
     let sc = Scenario::load(&data.join("scenarios").join(rel), &overrides)?;
     sc.run(dir)?;
-    plot_dir(dir)?;
-    sc.simulate_all()
+    let figures = plot_dir(dir)?
+        .into_iter()
+        .filter_map(|f| Some(sub.join("plots").join(f.png.file_name()?)))
+        .collect();
+    let cases = sc
+        .simulate_all()
         .into_iter()
         .map(|r| r.map_err(Error::from))
-        .collect()
+        .collect::<Result<_, _>>()?;
+    Ok(Runs { cases, figures })
 }
 
 /// Runs everything into `out` (`out/icinco2019/<scenario>/`, `out/corrected/<scenario>/`, each
@@ -199,14 +267,16 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
             Some(run_one(
                 data,
                 published,
-                &out.join("icinco2019").join(stem(published)),
+                out,
+                &Path::new("icinco2019").join(stem(published)),
                 true,
             )?)
         };
         let c = run_one(
             data,
             corrected,
-            &out.join("corrected").join(stem(corrected)),
+            out,
+            &Path::new("corrected").join(stem(corrected)),
             false,
         )?;
         results.push((fig, p, c));
@@ -232,8 +302,8 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
     };
     // Zigzag.
     let (_, zp, zc) = &results[0];
-    let zp = &zp.as_ref().expect("published zigzag")[0];
-    let zc = &zc[0];
+    let zp = &zp.as_ref().expect("published zigzag").cases[0];
+    let zc = &zc.cases[0];
     let _ = writeln!(md, "## Fig. 6: 15/15 zigzag at 12 V\n");
     let _ = writeln!(
         md,
@@ -253,19 +323,20 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
     );
     let _ = writeln!(
         md,
-        "| mean pitch 20-100 s, deg | -9 (reference -9.10) | {:.3} | {:.3} |",
-        num(&m(zp, "mean_pitch_deg")),
-        num(&m(zc, "mean_pitch_deg"))
+        "| mean pitch 20-100 s, deg | -9 (reference -9.10) | {} | {} |",
+        fixed(num(&m(zp, "mean_pitch_deg")), 3, "-"),
+        fixed(num(&m(zc, "mean_pitch_deg")), 3, "-")
     );
     let _ = writeln!(
         md,
-        "| mean surge, m/s | up to 2 (reference 2.10) | {:.3} | {:.3} |\n",
-        num(&m(zp, "mean_surge_m_s")),
-        num(&m(zc, "mean_surge_m_s"))
+        "| mean surge, m/s | up to 2 (reference 2.10) | {} | {} |\n",
+        fixed(num(&m(zp, "mean_surge_m_s")), 3, "-"),
+        fixed(num(&m(zc, "mean_surge_m_s")), 3, "-")
     );
+    links_of(&mut md, &results[0]);
     // Turning circles.
     let (_, tp, tc) = &results[2];
-    let tp = tp.as_ref().expect("published turning circles");
+    let tp = &tp.as_ref().expect("published turning circles").cases;
     let reference = [
         "less than a turn",
         "137.73",
@@ -280,7 +351,7 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
         md,
         "| rudder | reference diameter, m | as published, m | corrected, m | descent as published / corrected, m/s |\n|---|---|---|---|---|"
     );
-    for (i, (p, c)) in tp.iter().zip(tc).enumerate() {
+    for (i, (p, c)) in tp.iter().zip(&tc.cases).enumerate() {
         let d = |r: &CaseResult| {
             m(r, "steady_turning_diameter_m")
                 .as_f64()
@@ -288,20 +359,22 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
         };
         let _ = writeln!(
             md,
-            "| {}° | {} | {} | {} | {:.3} / {:.3} |",
+            "| {}° | {} | {} | {} | {} / {} |",
             5 * (i + 1),
             reference.get(i).unwrap_or(&""),
             d(p),
             d(c),
-            num(&m(p, "descent_rate_m_s")),
-            num(&m(c, "descent_rate_m_s"))
+            fixed(num(&m(p, "descent_rate_m_s")), 3, "no full turn"),
+            fixed(num(&m(c, "descent_rate_m_s")), 3, "no full turn")
         );
     }
+    let _ = writeln!(md);
+    links_of(&mut md, &results[2]);
     // Pitch, transitions.
     let _ = writeln!(md, "\n## Fig. 7: pitch manoeuvre at 12 V\n");
     let _ = writeln!(md, "| metric | as published | corrected |\n|---|---|---|");
     let (_, pp, pc) = &results[1];
-    let pp = &pp.as_ref().expect("published pitch")[0];
+    let pp = &pp.as_ref().expect("published pitch").cases[0];
     for (k, label) in [
         ("min_pitch_deg", "pitch minimum, deg"),
         ("max_pitch_deg", "pitch maximum, deg"),
@@ -310,54 +383,79 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
     ] {
         let _ = writeln!(
             md,
-            "| {label} | {:.2} | {:.2} |",
-            num(&m(pp, k)),
-            num(&m(&pc[0], k))
+            "| {label} | {} | {} |",
+            fixed(num(&m(pp, k)), 2, "-"),
+            fixed(num(&m(&pc.cases[0], k)), 2, "-")
         );
     }
+    let _ = writeln!(md);
+    links_of(&mut md, &results[1]);
     let _ = writeln!(md, "\n## Fig. 9 and 10: transitions\n");
     let _ = writeln!(
         md,
         "The published saved run (time-based phases) against its reference: surface crossing 45.2804 s, maximum depth 11.786 m, state at 70 s x = 132.623 m, z = -19.836 m.\n"
     );
-    let sr = &results[3].1.as_ref().expect("saved run")[0];
+    let sr = &results[3].1.as_ref().expect("saved run").cases[0];
     let fs = &sr.metrics["final_state"];
     let _ = writeln!(md, "| saved run | reference | acutus |\n|---|---|---|");
     let _ = writeln!(
         md,
-        "| surface crossing, s | 45.2804 | {:.4} |",
-        first(&sr.metrics["surface_crossing_times_s"])
+        "| surface crossing, s | 45.2804 | {} |",
+        fixed(
+            first(&sr.metrics["surface_crossing_times_s"]),
+            4,
+            "no crossing"
+        )
     );
     let _ = writeln!(
         md,
-        "| maximum depth, m | 11.786 | {:.4} |",
-        num(&sr.metrics["max_depth_m"])
+        "| maximum depth, m | 11.786 | {} |",
+        fixed(num(&sr.metrics["max_depth_m"]), 4, "-")
     );
-    let _ = writeln!(md, "| x at 70 s, m | 132.623 | {:.3} |", num(&fs["x_m"]));
-    let _ = writeln!(md, "| z at 70 s, m | -19.836 | {:.3} |\n", num(&fs["z_m"]));
+    let _ = writeln!(
+        md,
+        "| x at 70 s, m | 132.623 | {} |",
+        fixed(num(&fs["x_m"]), 3, "-")
+    );
+    let _ = writeln!(
+        md,
+        "| z at 70 s, m | -19.836 | {} |\n",
+        fixed(num(&fs["z_m"]), 3, "-")
+    );
     let _ = writeln!(md, "| transition | events |\n|---|---|");
+    // The as-published vehicle on air-to-water.toml: the reference has no inputs of the
+    // published model for Fig. 10, so it flies the corrected scenario's.
     let (_, a2w, _) = &results[4];
     let published_a2w = a2w.iter().map(|r| {
         (
-            "Fig. 10 air to water, as published (the corrected inputs)",
+            "Fig. 10 air to water, as-published vehicle flying the corrected scenario's inputs \
+             (the paper gives none for it)"
+                .to_string(),
             r,
         )
     });
-    let corrected_runs = results[3..].iter().map(|(fig, _, c)| (*fig, c));
+    let corrected_runs = results[3..]
+        .iter()
+        .map(|(fig, _, c)| (format!("{fig}, corrected vehicle"), c));
     for (fig, c) in corrected_runs.chain(published_a2w) {
-        let ev = c[0].metrics["events"].as_array().map(|a| {
+        let ev = c.cases[0].metrics["events"].as_array().map(|a| {
             a.iter()
                 .map(|e| {
                     format!(
-                        "{} at {:.3} s",
+                        "{} at {} s",
                         e["event"].as_str().unwrap_or(""),
-                        e["t_s"].as_f64().unwrap_or(f64::NAN)
+                        fixed(e["t_s"].as_f64().unwrap_or(f64::NAN), 3, "?")
                     )
                 })
                 .collect::<Vec<_>>()
                 .join("; ")
         });
         let _ = writeln!(md, "| {fig} | {} |", ev.unwrap_or_default());
+    }
+    let _ = writeln!(md);
+    for r in &results[3..] {
+        let _ = writeln!(md, "{}:\n", r.0);
+        links_of(&mut md, r);
     }
     // Corrections.
     let _ = writeln!(
@@ -366,18 +464,14 @@ pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
     );
     let _ = writeln!(
         md,
-        "Published scenarios (BS3, stage inputs): zigzag 15/15 and the 35° turning circle. NaN: the metric does not exist (no full turn, or no overshoot before the end). The reasons are in `docs/reproduction.md` and `data/README.md`.\n"
+        "Published scenarios (BS3, stage inputs): zigzag 15/15 and the 35° turning circle. \"no full turn\": the 35° turn does not complete in 300 s, so it has no steady diameter or descent rate; \"no overshoot\": the heading does not overshoot before the run ends. The reasons are in `docs/reproduction.md` and `data/README.md`.\n"
     );
     let _ = writeln!(
         md,
         "| correction applied alone | first reversal, s | first overshoot, deg | mean pitch, deg | mean surge, m/s | 35° diameter, m | descent, m/s |\n|---|---|---|---|---|---|---|"
     );
     for (name, r) in &corr {
-        let _ = writeln!(
-            md,
-            "| {name} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} |",
-            r[0], r[1], r[2], r[3], r[4], r[5]
-        );
+        let _ = writeln!(md, "| {name} | {} |", correction_cells(r));
     }
     let path = out.join("report.md");
     let (pending, file) = PendingFile::create(&path)?;

@@ -104,10 +104,7 @@ fn corrections_one_at_a_time() {
     );
     println!("|---|---|---|---|---|---|---|");
     for (name, r) in &rows {
-        println!(
-            "| {name} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} |",
-            r[0], r[1], r[2], r[3], r[4], r[5]
-        );
+        println!("| {name} | {} |", acutus::reproduce::correction_cells(r));
     }
     let get = |n: &str| rows.iter().find(|(k, _)| k == n).unwrap().1;
     let base = get("none (as published)");
@@ -163,6 +160,39 @@ fn reproduce_writes_the_report_and_the_figures() {
             report.contains(needle),
             "{needle} missing from the report:\n{report}"
         );
+    }
+    // A metric that does not exist says why, not "NaN": the thruster correction alone
+    // completes no 35° turn.
+    assert!(!report.contains("NaN"), "{report}");
+    assert!(
+        report.contains(
+            "| thruster | 61.70 | no overshoot | -8.56 | 2.085 | no full turn | no full turn |"
+        ),
+        "{report}"
+    );
+    assert!(report.contains(
+        "| Fig. 10 air to water, as-published vehicle flying the corrected scenario's inputs (the paper gives none for it) |"
+    ));
+    assert!(!report.contains("as published (the corrected inputs)"));
+    // Every figure is linked, and every link leads to a file.
+    let links: Vec<&str> = report
+        .match_indices("](")
+        .map(|(i, _)| {
+            let rest = &report[i + 2..];
+            &rest[..rest.find(')').unwrap()]
+        })
+        .collect();
+    for png in [
+        "icinco2019/icinco2019-zigzag/plots/zigzag-icinco2019-heading.png",
+        "corrected/zigzag/plots/zigzag-3d.png",
+        "corrected/turning-circle/plots/turning-circle-diameter.png",
+        "icinco2019/icinco2019-saved-run/plots/saved-run-states.png",
+        "corrected/water-to-air/plots/water-to-air-states.png",
+    ] {
+        assert!(links.contains(&png), "{png} not linked: {links:?}");
+    }
+    for l in &links {
+        assert!(dir.path().join(l).is_file(), "{l}: no such file");
     }
     for fig in [
         "icinco2019/icinco2019-zigzag/plots",
