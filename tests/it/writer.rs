@@ -167,12 +167,13 @@ fn a_custom_driver_written_by_the_standard_writer_is_plotted_by_acutus_plot() {
                     "north x (m)",
                     "depth z (m, down)",
                 ],
-                series: 1,
+                // one line each: no legend, so no line counted by its legend sample
+                series: 0,
             },
             Expect {
                 figure: "depth",
                 texts: &["rudder-step: depth", "time t (s)", "depth z (m, down)"],
-                series: 1,
+                series: 0,
             },
         ],
     );
