@@ -669,3 +669,59 @@ fn plot_from_to_draws_the_window_and_refuses_a_bad_one() {
     assert_eq!(o.status.code(), Some(2));
     assert!(!fresh.exists());
 }
+
+/// Copies the directory `from` into `to`, recursively.
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dest = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), dest).unwrap();
+        }
+    }
+}
+
+#[test]
+fn run_plot_of_a_rudder_at_1e308_deg_ends() {
+    // Both pass `acutus check`: deflection limits of ±1e308 deg and a zigzag at 1e308 deg.
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = dir.path().join("acutus");
+    copy_dir(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("data/vehicles/acutus"),
+        &vehicle,
+    );
+    let toml = vehicle.join("vehicle.toml");
+    let text = std::fs::read_to_string(&toml).unwrap();
+    let wide = text.replace(
+        "deflection_limits_deg = [-35.0, 35.0]",
+        "deflection_limits_deg = [-1e308, 1e308]",
+    );
+    assert_ne!(wide, text, "the rudder's limits are in the vehicle file");
+    std::fs::write(&toml, wide).unwrap();
+    let scenario = dir.path().join("zz.toml");
+    std::fs::write(
+        &scenario,
+        "name = \"zz\"\nkind = \"zigzag\"\nvehicle = \"acutus/vehicle.toml\"\n\
+         duration_s = 2.0\ndt_s = 0.01\nintegrator = \"rk4\"\n\n\
+         [initial]\nposition_m = [0.0, 0.0, 5.0]\neuler_deg = [0.0, 0.0, 0.0]\n\n\
+         [zigzag]\nrudder_deg = 1e308\nheading_switch_deg = 15.0\nthruster_fraction = 0.75\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = acutus_within(
+        &[
+            OsStr::new("run"),
+            scenario.as_os_str(),
+            OsStr::new("-q"),
+            OsStr::new("-o"),
+            out.as_os_str(),
+            OsStr::new("--plot"),
+        ],
+        std::time::Duration::from_secs(60),
+    );
+    assert_ok(&o);
+    assert!(out.join("plots/zz-heading.svg").is_file());
+}
