@@ -11,9 +11,16 @@ use crate::output::figures::{Panel, YAxis};
 use plotters::chart::SeriesLabelPosition;
 
 /// A tick label for a value on an axis spanning `span`: as many decimals as the tick spacing
-/// needs, trailing zeros dropped.
+/// needs, trailing zeros dropped; in scientific notation (`1.5e9`) when the spacing is 10⁶ or
+/// more, so a label stays short at any magnitude.
 pub(super) fn tick(v: f64, span: f64) -> String {
     let step = span / 8.0;
+    if step >= 1e6 && v != 0.0 {
+        let s = format!("{v:.2e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exponent}");
+    }
     let decimals = if step > 0.0 && step.is_finite() {
         (1.0 - step.log10().floor()).clamp(0.0, 8.0) as usize
     } else {
@@ -217,6 +224,11 @@ mod tests {
         assert_eq!(tick(0.30000000000000004, 2.0), "0.3");
         assert_eq!(tick(-0.0, 10.0), "0");
         assert_eq!(tick(-1e-12, 10.0), "0");
+        // Huge axes: short labels.
+        assert_eq!(tick(1.5e9, 1e10), "1.5e9");
+        assert_eq!(tick(-1e308, 1.5e308), "-1e308");
+        assert_eq!(tick(0.0, 1.5e308), "0");
+        assert_eq!(tick(2_500_000.0, 1e6), "2500000");
     }
 
     /// The backend ticks only ranges whose span is finite and not lost in rounding.
