@@ -1,6 +1,7 @@
 //! Figures through the built binary: `acutus run --plot` and `acutus plot DIR` write PNG and
 //! SVG files that are valid, carry their title, axis labels and legend, and hold one line per
-//! expected series.
+//! expected series listed in a legend (a panel of one series has none); `--from`/`--to` draw
+//! a window and refuse a bad one; data near ±f64::MAX plots and ends.
 
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
@@ -159,7 +160,7 @@ fn zigzag_run_with_plot_writes_heading_and_track() {
     let (dir, o) = run_with_plot("data/scenarios/icinco2019/zigzag.toml");
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
-        stdout.contains("wrote 2 figure(s) as PNG and SVG"),
+        stdout.contains("wrote 3 figure(s) as PNG and SVG"),
         "stdout: {stdout}"
     );
     let plots = dir.path().join("plots");
@@ -185,7 +186,17 @@ fn zigzag_run_with_plot_writes_heading_and_track() {
                     "east y (m)",
                     "north x (m)",
                 ],
-                series: 1,
+                // one line, so no legend
+                series: 0,
+            },
+            Expect {
+                figure: "3d",
+                texts: &[
+                    "zigzag-icinco2019: track in 3-D with depth",
+                    "east y (m)",
+                    "depth z (m, down)",
+                ],
+                series: 0,
             },
         ],
     );
@@ -207,8 +218,8 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
                 figure: "inputs",
                 texts: &[
                     "water-to-air: inputs",
-                    "thruster voltage V (V)",
-                    "deflection δ (deg)",
+                    // one thruster: its axis names it
+                    "main V (V)",
                     "rotor speed ω (rpm)",
                     "main V",
                     // The two flaps move together: one line for both.
@@ -216,9 +227,10 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
                     "front left ω",
                     "back right ω",
                     in_air,
+                    "hold at the surface, arms extend (23.4-25.9 s)",
                 ],
-                // main; the flaps; four rotors
-                series: 6,
+                // main, listed with the shadings; four rotors; the flaps alone, unlisted
+                series: 5,
             },
             Expect {
                 figure: "altitude",
@@ -229,13 +241,13 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
                     "altitude reference (climb)",
                     "water surface z = 0",
                 ],
-                // altitude, its reference in the flight phase, the surface, ζ
-                series: 4,
+                // altitude, its reference in the flight phase, the surface; ζ alone below
+                series: 3,
             },
             Expect {
                 figure: "path",
                 texts: &[
-                    "water-to-air: path in the x-z plane",
+                    "water-to-air: path seen from the side",
                     "north x (m)",
                     "altitude −z (m, up)",
                 ],
@@ -245,13 +257,16 @@ fn water_to_air_run_with_plot_writes_the_transition_figures() {
             Expect {
                 figure: "states",
                 texts: &[
-                    "water-to-air: position and pitch",
-                    "north x (m)",
+                    "water-to-air: position and attitude",
+                    "north x, east y (m)",
                     "depth z (m, down)",
-                    "pitch θ (deg)",
+                    "roll φ, pitch θ, heading ψ (deg)",
+                    "east y",
+                    "heading ψ",
                     in_air,
                 ],
-                series: 3,
+                // x, y; roll, pitch, heading; depth alone
+                series: 5,
             },
         ],
     );
@@ -273,8 +288,9 @@ fn a_transition_plot_draws_the_altitude_reference_as_the_csv_holds_it() {
     assert_eq!(references.len(), 1, "one reference line");
     let line = &references[0];
     let (first, last) = (line[0], line[line.len() - 1]);
-    // Pixel y grows downwards: the reference descends by 4.5 m, a large part of the axis.
-    assert!(last.1 - first.1 > 100, "{first:?} -> {last:?}");
+    // Pixel y grows downwards: the reference descends by 4.5 m, a large part of the axis (of
+    // the upper panel; ζ has the lower one).
+    assert!(last.1 - first.1 > 50, "{first:?} -> {last:?}");
     // The line spans the descent phase only (the column is NaN outside the flight phase),
     // not the whole 40 s run: it ends well before the right edge.
     let right = polylines(&svg)
@@ -384,8 +400,12 @@ fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
         &[
             Expect {
                 figure: "diameter",
-                texts: &["rudder angle δ (deg)", "steady turning diameter (m)"],
-                series: 1,
+                texts: &[
+                    "rudder angle δ (deg)",
+                    "steady turning diameter (m)",
+                    "left out: δ = 5 deg (no full steady turn in the run, so no diameter)",
+                ],
+                series: 0,
             },
             Expect {
                 figure: "tracks",
@@ -394,12 +414,17 @@ fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
             },
             Expect {
                 figure: "depth",
-                texts: &["north x (m)", "depth z (m, down)"],
+                texts: &["time t (s)", "depth z (m, down)", "descent"],
                 series: cases.len(),
             },
             Expect {
                 figure: "3d",
-                texts: &["east y (m)", "north x (m)", "depth z (m, down)"],
+                texts: &[
+                    "east y (m)",
+                    "north x (m)",
+                    "depth z (m, down)",
+                    "the first 2 turns of each case",
+                ],
                 series: cases.len(),
             },
         ],
@@ -517,4 +542,186 @@ fn a_data_error_is_a_run_error_naming_the_file_and_the_column() {
         }
         other => panic!("expected an unknown kind, got {other:?}"),
     }
+}
+
+/// Runs `acutus ARGS` and fails (instead of hanging) if it has not exited after `limit`.
+fn acutus_within(args: &[&OsStr], limit: std::time::Duration) -> Output {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_acutus"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("acutus {args:?} still running after {limit:?}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn plot_of_columns_spanning_the_whole_f64_range_ends() {
+    use acutus::output::schema;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("summary.json"),
+        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
+    )
+    .unwrap();
+    let mut csv = format!("{}\n", schema::STATE_COLUMNS.join(","));
+    // x and z from -1e308 to 1e308 (max - min overflows), a NaN and an infinity in y.
+    for (t, v, y) in [
+        (0.0, "-1e308", "0"),
+        (1.0, "1e308", "NaN"),
+        (2.0, "0", "inf"),
+    ] {
+        let mut row = vec!["0".to_string(); 14];
+        row[0] = format!("{t}");
+        row[1] = v.into();
+        row[2] = y.into();
+        row[3] = v.into();
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    std::fs::write(dir.path().join("s.csv"), csv).unwrap();
+    let o = acutus_within(
+        &[OsStr::new("plot"), dir.path().as_os_str()],
+        std::time::Duration::from_secs(60),
+    );
+    assert_ok(&o);
+    assert!(dir.path().join("plots/s-path.svg").is_file());
+}
+
+#[test]
+fn plot_from_to_draws_the_window_and_refuses_a_bad_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().as_os_str();
+    let o = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/zigzag.toml"),
+        OsStr::new("-o"),
+        d,
+        OsStr::new("-q"),
+        OsStr::new("--plot"),
+        OsStr::new("--from"),
+        OsStr::new("10"),
+        OsStr::new("--to"),
+        OsStr::new("20"),
+    ]);
+    assert_ok(&o);
+    let svg = read_svg(&dir.path().join("plots/zigzag-heading.svg"));
+    assert!(svg.contains("t = 10 to 20 s of a run from 0 to 100 s"));
+    for (args, message) in [
+        (
+            ["--from", "20", "--to", "10"],
+            "error: --from must be less than --to (10 s), got 20",
+        ),
+        (
+            ["--from", "-5", "--to", "10"],
+            "error: --from must be within the run, 0 to 100 s, got -5",
+        ),
+        (
+            ["--from", "1", "--to", "1e9"],
+            "error: --to must be within the run, 0 to 100 s, got 1000000000",
+        ),
+        (
+            ["--from", "1", "--to", "inf"],
+            "error: --to must be a finite time in s, got inf",
+        ),
+    ] {
+        let mut all = vec![OsStr::new("plot"), d, OsStr::new("-q")];
+        all.extend(args.iter().map(OsStr::new));
+        let o = acutus(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+    // A bad window fails before the run: nothing is written.
+    let fresh = dir.path().join("fresh");
+    let o = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/zigzag.toml"),
+        OsStr::new("-o"),
+        fresh.as_os_str(),
+        OsStr::new("--plot"),
+        OsStr::new("--from"),
+        OsStr::new("nan"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--from must be a finite time in s, got NaN")
+    );
+    assert!(!fresh.exists());
+    // --from needs --plot.
+    let o = acutus([
+        OsStr::new("run"),
+        OsStr::new("data/scenarios/zigzag.toml"),
+        OsStr::new("-o"),
+        fresh.as_os_str(),
+        OsStr::new("--from"),
+        OsStr::new("1"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!fresh.exists());
+}
+
+/// Copies the directory `from` into `to`, recursively.
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dest = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), dest).unwrap();
+        }
+    }
+}
+
+#[test]
+fn run_plot_of_a_rudder_at_1e308_deg_ends() {
+    // Both pass `acutus check`: deflection limits of ±1e308 deg and a zigzag at 1e308 deg.
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = dir.path().join("acutus");
+    copy_dir(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("data/vehicles/acutus"),
+        &vehicle,
+    );
+    let toml = vehicle.join("vehicle.toml");
+    let text = std::fs::read_to_string(&toml).unwrap();
+    let wide = text.replace(
+        "deflection_limits_deg = [-35.0, 35.0]",
+        "deflection_limits_deg = [-1e308, 1e308]",
+    );
+    assert_ne!(wide, text, "the rudder's limits are in the vehicle file");
+    std::fs::write(&toml, wide).unwrap();
+    let scenario = dir.path().join("zz.toml");
+    std::fs::write(
+        &scenario,
+        "name = \"zz\"\nkind = \"zigzag\"\nvehicle = \"acutus/vehicle.toml\"\n\
+         duration_s = 2.0\ndt_s = 0.01\nintegrator = \"rk4\"\n\n\
+         [initial]\nposition_m = [0.0, 0.0, 5.0]\neuler_deg = [0.0, 0.0, 0.0]\n\n\
+         [zigzag]\nrudder_deg = 1e308\nheading_switch_deg = 15.0\nthruster_fraction = 0.75\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = acutus_within(
+        &[
+            OsStr::new("run"),
+            scenario.as_os_str(),
+            OsStr::new("-q"),
+            OsStr::new("-o"),
+            out.as_os_str(),
+            OsStr::new("--plot"),
+        ],
+        std::time::Duration::from_secs(60),
+    );
+    assert_ok(&o);
+    assert!(out.join("plots/zz-heading.svg").is_file());
 }
