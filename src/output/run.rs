@@ -1,5 +1,5 @@
 //! The run reader: a finished run read back from its output directory, `DIR/summary.json` (its
-//! `scenario`, `kind` and `cases[]` with `name`, `csv`, `parameters` and `metrics`) and every
+//! `scenario`, `kind`, `vehicle` and `cases[]` with `name`, `csv`, `parameters` and `metrics`) and every
 //! case CSV, column by column, by the header names of [`super::schema`]. The figures
 //! (`output::figures`) are drawn from what it returns.
 //!
@@ -98,8 +98,35 @@ pub(crate) struct CaseData {
     pub columns: CaseColumns,
 }
 
-impl RunData {
-    /// Reads `dir/summary.json` and every case CSV it names (in parallel).
+/// `DIR/summary.json` of a run, without its case CSVs: what `acutus animate` needs to pick one
+/// case before reading only that case's CSV.
+pub(crate) struct RunIndex {
+    /// `DIR/summary.json`.
+    pub summary: PathBuf,
+    /// The scenario's name.
+    pub scenario: String,
+    /// The scenario kind (`zigzag`, `transition`, …).
+    pub kind: String,
+    /// The vehicle file the run used (`vehicle`), as written (absent in hand-made runs).
+    pub vehicle: Option<String>,
+    /// The cases, in the summary's order (at least one).
+    pub cases: Vec<CaseEntry>,
+}
+
+/// One case as `summary.json` lists it.
+pub(crate) struct CaseEntry {
+    /// `cases[].name`.
+    pub name: String,
+    /// `DIR/` joined with `cases[].csv`.
+    pub csv: PathBuf,
+    /// `cases[].parameters` (null when absent).
+    pub parameters: Value,
+    /// `cases[].metrics` (null when absent).
+    pub metrics: Value,
+}
+
+impl RunIndex {
+    /// Reads `dir/summary.json`.
     pub fn load(dir: &Path) -> Result<Self, OutputError> {
         let path = dir.join("summary.json");
         let text = std::fs::read_to_string(&path).map_err(|e| {
@@ -136,31 +163,53 @@ impl RunData {
         if cases.is_empty() {
             return Err(bad(RunDataError::NoCases));
         }
-        let mut heads = Vec::with_capacity(cases.len());
+        let mut entries = Vec::with_capacity(cases.len());
         for (i, c) in cases.iter().enumerate() {
             let at = format!("cases[{i}].");
-            let name = key_str(c, "name", &at)?;
-            let csv = key_str(c, "csv", &at)?;
-            heads.push((name, dir.join(csv), c));
-        }
-        let columns: Vec<CaseColumns> = heads
-            .par_iter()
-            .map(|(_, csv, _)| CaseColumns::read(csv))
-            .collect::<Result<_, _>>()?;
-        let cases = heads
-            .into_iter()
-            .zip(columns)
-            .map(|((name, _, c), columns)| CaseData {
-                name,
+            entries.push(CaseEntry {
+                name: key_str(c, "name", &at)?,
+                csv: dir.join(key_str(c, "csv", &at)?),
                 parameters: c.get("parameters").cloned().unwrap_or(Value::Null),
                 metrics: c.get("metrics").cloned().unwrap_or(Value::Null),
+            });
+        }
+        Ok(RunIndex {
+            vehicle: summary
+                .get("vehicle")
+                .and_then(Value::as_str)
+                .map(str::to_owned),
+            summary: path,
+            scenario,
+            kind,
+            cases: entries,
+        })
+    }
+}
+
+impl RunData {
+    /// Reads `dir/summary.json` and every case CSV it names (in parallel).
+    pub fn load(dir: &Path) -> Result<Self, OutputError> {
+        let index = RunIndex::load(dir)?;
+        let columns: Vec<CaseColumns> = index
+            .cases
+            .par_iter()
+            .map(|c| CaseColumns::read(&c.csv))
+            .collect::<Result<_, _>>()?;
+        let cases = index
+            .cases
+            .into_iter()
+            .zip(columns)
+            .map(|(c, columns)| CaseData {
+                name: c.name,
+                parameters: c.parameters,
+                metrics: c.metrics,
                 columns,
             })
             .collect();
         Ok(RunData {
-            summary: path,
-            scenario,
-            kind,
+            summary: index.summary,
+            scenario: index.scenario,
+            kind: index.kind,
             cases,
         })
     }
