@@ -4,12 +4,14 @@
 //! - `csv_recorder` ([`CsvRecorder`]): the streaming time series; `atomic` ([`PendingFile`]):
 //!   files written under a temporary name and renamed into place on success; [`write_json`]:
 //!   the summary;
+//! - [`animate`]: an animated GIF of one case's pose over time, from a run directory;
 //! - [`plot`]: the figures of a run directory, from `run` (the reader of `summary.json` and
 //!   the case CSVs), `figures` (what each scenario kind draws) and `render` (plotters).
 //!
-//! It depends on no other module of the crate; the scenario runner uses it to write, the CLI
-//! to plot.
+//! It depends on no module of the crate above `config` (the animation reads the vehicle file
+//! for its outline); the scenario runner uses it to write, the CLI to plot and animate.
 
+pub mod animate;
 mod atomic;
 mod csv_recorder;
 mod figures;
@@ -69,6 +71,26 @@ pub enum OutputError {
         dir: PathBuf,
         /// The name given.
         name: String,
+    },
+    /// An option of `acutus animate` is out of range.
+    #[error("{option} = {value}: {constraint}")]
+    BadOption {
+        /// The option (`--speed`).
+        option: &'static str,
+        /// The value given (cut to about 80 characters).
+        value: String,
+        /// What it must be.
+        constraint: String,
+    },
+    /// `--case` names no case of the run.
+    #[error("{}: no case {case:?}; the run's cases are: {cases}", summary.display())]
+    UnknownCase {
+        /// The run's `summary.json`.
+        summary: PathBuf,
+        /// The name given (cut to about 80 characters).
+        case: String,
+        /// The run's case names, comma-separated.
+        cases: String,
     },
     /// A row handed to the [`CsvRecorder`] does not fit its header.
     #[error("{}: cannot write a row of {numbers} numbers under {columns} columns", path.display())]

@@ -20,7 +20,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The font family name the embedded font is registered under (and SVG files ask for).
-const FONT: &str = "sans-serif";
+pub(super) const FONT: &str = "sans-serif";
 
 const MARGIN: u32 = 12;
 const MARGIN_RIGHT: u32 = 30;
@@ -33,7 +33,7 @@ const LEGEND_FONT: u32 = 17;
 const AXIS: RGBColor = RGBColor(60, 60, 60);
 
 /// Registers the embedded DejaVu Sans (regular and bold) as [`FONT`], once per process.
-fn register_font() {
+pub(super) fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let regular =
