@@ -1,12 +1,14 @@
 //! The command-line interface: argument parsing (clap derive) and one function per subcommand.
 //! `main.rs` only calls [`main_with_args`] and exits with its code.
 
+mod animate;
 mod check;
 mod estimate;
 mod list;
 mod plot;
 mod progress;
 
+pub use animate::AnimateArgs;
 pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs};
 pub use plot::PlotArgs;
 
@@ -62,6 +64,15 @@ pub enum Command {
         after_help = "Examples:\n  acutus run data/scenarios/zigzag.toml && acutus plot out/zigzag\n  acutus plot out/tc --quiet\n\nExit codes: 0 success, 2 missing or invalid summary.json or CSV, or I/O."
     )]
     Plot(PlotArgs),
+    /// Animate one case of a finished run as a GIF: the vehicle's outline at its pose, the
+    /// track so far and the water surface, with the time and the medium on each frame.
+    ///
+    /// At least 10 frames per simulated second; --speed X shows X simulated seconds per
+    /// second (X <= 5). See docs/animation.md.
+    #[command(
+        after_help = "Examples:\n  acutus run data/scenarios/water-to-air.toml -o out/w2a && acutus animate out/w2a\n  acutus animate out/tc --case turning-circle-rudder-35deg --speed 5\n\nExit codes: 0 success, 2 missing or invalid run directory, unknown case, bad --speed, or I/O."
+    )]
+    Animate(AnimateArgs),
     /// Reproduce every figure of the paper (Fig. 6-10) on both vehicle configurations, with the
     /// figures, the CSVs and a Markdown report beside the paper's numbers (report.md).
     #[command(after_help = "Example:\n  acutus reproduce -o out/reproduce")]
@@ -210,6 +221,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Check(a) => check::check(&a.file, &scenario_overrides(None, None), out),
         Command::Estimate(a) => estimate::estimate(a, out),
         Command::Plot(a) => plot::plot(a, out),
+        Command::Animate(a) => animate::animate(a, out),
         Command::List(a) => list::list(a.dir, out),
         Command::Reproduce(a) => {
             let data = a.data.unwrap_or_else(list::default_data_dir);

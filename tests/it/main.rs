@@ -4,6 +4,7 @@
 
 mod aerial;
 mod analytic;
+mod animate;
 mod bad_inputs;
 mod blend;
 mod cfd_damping;
