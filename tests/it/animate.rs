@@ -41,7 +41,7 @@ fn make_run(duration_s: f64) -> tempfile::TempDir {
         let rows = (duration_s / 0.05).round() as usize;
         for k in 0..=rows {
             let t = (k as f64 * 0.05).min(duration_s);
-            let z = rise * (2.0 * t / duration_s - 1.0) * -1.0;
+            let z = rise * (1.0 - 2.0 * t / duration_s);
             let zeta = if z < 0.0 { 1.0 } else { 0.0 };
             let row = [
                 t,

@@ -152,10 +152,10 @@ fn outline_for(index: &RunIndex, given: Option<&VehicleConfig>) -> (Outline, Out
     if let Some(cfg) = given {
         return (Outline::from_config(cfg), OutlineSource::Given);
     }
-    if let Some(path) = index.vehicle.as_deref().map(PathBuf::from) {
-        if let Ok((cfg, _)) = VehicleConfig::load(&path) {
-            return (Outline::from_config(&cfg), OutlineSource::File(path));
-        }
+    if let Some(path) = index.vehicle.as_deref().map(PathBuf::from)
+        && let Ok((cfg, _)) = VehicleConfig::load(&path)
+    {
+        return (Outline::from_config(&cfg), OutlineSource::File(path));
     }
     (Outline::generic(), OutlineSource::Generic)
 }

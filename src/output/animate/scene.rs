@@ -35,6 +35,8 @@ pub const CAMERA_AZIMUTH_DEG: f64 = 45.0;
 /// The camera's tilt below the horizon, degrees.
 pub const CAMERA_ELEVATION_DEG: f64 = 30.0;
 const MARGIN_PX: f64 = 18.0;
+/// Length of the drawn N, E, D axes, as a fraction of the water grid's longer side.
+const AXIS_FRACTION: f64 = 0.1;
 
 /// Drawing colours, all on the palette's 6×6×6 colour cube (levels 0, 51, …, 255) so that
 /// they map onto it exactly.
@@ -152,8 +154,8 @@ fn line(
 }
 
 /// Draws the background into `rgb` (WIDTH_PX × HEIGHT_PX × 3): white, the `title` line, the water
-/// surface z = 0 as a grid over `lo..hi` every `step_m`, and the N, E, D axes (half a grid
-/// step long) at the grid's south-west corner.
+/// surface z = 0 as a grid over `lo..hi` every `step_m` with its edges, and the N, E, D axes
+/// ([`AXIS_FRACTION`] of the grid's longer side) at its south-west corner.
 pub(crate) fn draw_background(
     rgb: &mut [u8],
     camera: &Camera,
@@ -172,17 +174,19 @@ pub(crate) fn draw_background(
     )?;
     let first = |lo: f64| (lo / step_m).ceil() as i64;
     let last = |hi: f64| (hi / step_m).floor() as i64;
-    for i in first(lo.x)..=last(hi.x) {
-        let x = i as f64 * step_m;
+    // The lines at whole steps, and the grid's edges.
+    let xs = (first(lo.x)..=last(hi.x)).map(|i| i as f64 * step_m);
+    for x in xs.chain([lo.x, hi.x]) {
         let (a, c) = (Vector3::new(x, lo.y, 0.0), Vector3::new(x, hi.y, 0.0));
         line(&mut b, camera.project(&a), camera.project(&c), GRID, 1)?;
     }
-    for j in first(lo.y)..=last(hi.y) {
-        let y = j as f64 * step_m;
+    let ys = (first(lo.y)..=last(hi.y)).map(|j| j as f64 * step_m);
+    for y in ys.chain([lo.y, hi.y]) {
         let (a, c) = (Vector3::new(lo.x, y, 0.0), Vector3::new(hi.x, y, 0.0));
         line(&mut b, camera.project(&a), camera.project(&c), GRID, 1)?;
     }
     let origin = Vector3::new(lo.x, lo.y, 0.0);
+    let axis_m = AXIS_FRACTION * (hi.x - lo.x).max(hi.y - lo.y);
     let o = camera.project(&origin);
     let label = text_style(15.0, &AXES);
     for (axis, name) in [
@@ -190,7 +194,7 @@ pub(crate) fn draw_background(
         (Vector3::y(), "E"),
         (Vector3::z(), "D"),
     ] {
-        let tip = camera.project(&(origin + 0.5 * step_m * axis));
+        let tip = camera.project(&(origin + axis_m * axis));
         line(&mut b, o, tip, AXES, 2)?;
         let (dx, dy) = (tip.0 - o.0, tip.1 - o.1);
         let n = f64::from(dx * dx + dy * dy).sqrt().max(1.0);
