@@ -216,3 +216,39 @@ fn animate_bad_input_exits_2_with_what_is_wrong() {
         .count();
     assert_eq!(gifs, 0);
 }
+
+#[test]
+fn animate_without_the_runs_vehicle_file_draws_the_generic_hull() {
+    let run = make_run(0.5);
+    let summary = run.path().join("summary.json");
+    let text = std::fs::read_to_string(&summary).unwrap();
+    let vehicle = root().join("data/vehicles/acutus/vehicle.toml");
+    let moved = text.replace(&vehicle.display().to_string(), "/nonexistent/vehicle.toml");
+    std::fs::write(&summary, moved).unwrap();
+    let o = animate(run.path(), &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        said.contains("generic hull") && said.contains("dive"),
+        "{said}"
+    );
+    // The generic capsule is not the Acutus outline (surfaces, thruster) drawn from the
+    // vehicle file given with --vehicle.
+    let generic = decode(&run.path().join("animation-dive.gif"));
+    let given = run.path().join("given.gif");
+    let o = animate(
+        run.path(),
+        &[
+            "--vehicle",
+            vehicle.to_str().unwrap(),
+            "-o",
+            given.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_ne!(generic.frames[0], decode(&given).frames[0]);
+
+    let o = animate(run.path(), &["--vehicle", summary.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("summary.json"), "{}", stderr(&o));
+}
