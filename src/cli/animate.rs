@@ -15,7 +15,7 @@ pub struct AnimateArgs {
     /// The case to draw (default: the run's first case).
     #[arg(long, value_name = "NAME")]
     pub case: Option<String>,
-    /// Simulated seconds per second shown, in (0, 5] (default 1: real time).
+    /// Simulated seconds per second shown, in (0, 5]; 1 is real time.
     #[arg(
         long,
         value_name = "X",
@@ -24,7 +24,7 @@ pub struct AnimateArgs {
     )]
     pub speed: f64,
     /// The GIF to write (default: DIR/animation.gif, or DIR/animation-CASE.gif when the run
-    /// has several cases).
+    /// has several cases or --case is given).
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
     /// Draw this vehicle file (default: the one summary.json names, else a generic hull).
