@@ -3,7 +3,7 @@
 //! ([`TableError`], math) and a CFD table's fit ([`EstimateError`], estimate).
 
 use crate::estimate::{EstimateError, Line};
-use crate::math::TableError;
+use crate::math::{TableError, cut};
 use std::path::{Path, PathBuf};
 
 /// A problem with an input file. Every variant names the file; validation errors also name the
@@ -29,8 +29,9 @@ pub enum ConfigError {
         /// The parser's message, including line, column and the offending text.
         message: String,
     },
-    /// A value parsed but breaks a constraint.
-    #[error("{}{}: {key} must be {constraint}, got {value}", path.display(), Line(*line))]
+    /// A value parsed but breaks a constraint. The value is shown as [`cut`] shows echoed input
+    /// (at most 80 characters, long numbers in exponent form).
+    #[error("{}{}: {key} must be {constraint}, got {}", path.display(), Line(*line), cut(value))]
     Invalid {
         /// The file.
         path: PathBuf,

@@ -289,12 +289,13 @@ fn content_lines(text: &str) -> (String, Vec<u64>) {
     (out, physical)
 }
 
-/// A field as shown in a message: the text itself, or a description when it is empty.
+/// A field as shown in a message: the text itself (cut to [`ECHO_CHARS`](crate::math::ECHO_CHARS)
+/// characters), or a description when it is empty.
 fn shown(text: &str) -> String {
     if text.is_empty() {
         "an empty field".to_string()
     } else {
-        text.to_string()
+        crate::math::cut(text)
     }
 }
 

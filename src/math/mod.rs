@@ -10,13 +10,14 @@
 mod angle;
 mod rotation;
 mod table;
+mod text;
 
 pub use angle::atan2_first_quadrant;
 pub(crate) use angle::atan2_first_quadrant_pair;
 
 pub use rotation::{Attitude, EulerZyx, j_euler, j_quaternion, quaternion_rate, ssa, t_euler};
 pub(crate) use rotation::{down_in_body, quaternion_derivative, rotation_from_wxyz};
-pub(crate) use table::Number;
+pub use text::{ECHO_CHARS, Number, cut};
 pub use table::{
     ColumnPair, Cursor, Extrapolation, NeighbourFault, Table, TableError, TableProblem,
 };

@@ -38,7 +38,7 @@ pub struct RunSettings {
 /// A run setting out of its range: the setting by its scenario-file key, the constraint and
 /// the value given.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{key} must be {constraint}, got {value}")]
+#[error("{key} must be {constraint}, got {}", crate::math::cut(value))]
 #[non_exhaustive]
 pub struct SettingsError {
     /// The setting, named by its scenario-file key: `duration_s`, `dt_s`, `start_time_s` or
@@ -168,11 +168,7 @@ impl RunSettings {
                      x 2^-52 = {resolution:.3e} s <= 0.001 x dt_s = {:.3e} s",
                     1e-3 * dt
                 ),
-                if t0.abs() < 1e16 {
-                    t0.to_string()
-                } else {
-                    format!("{t0:e}")
-                },
+                crate::math::Number(t0),
             ));
         }
         Ok(self)
@@ -275,6 +271,11 @@ mod tests {
         assert_eq!(
             msg(RunSettings::new(1e-13, 1.0)),
             "dt_s must be such that duration_s / dt_s <= 1e12 steps, got 0.0000000000001"
+        );
+        // Huge and tiny values in exponent form, not 309 digits.
+        assert_eq!(
+            msg(RunSettings::new(1e308, 1.0)),
+            "dt_s must be <= duration_s (1 s), got 1e308"
         );
         assert!(
             msg(RunSettings::default().with_start_time_s(1e15))

@@ -2,6 +2,7 @@
 //! values that keep interpolation finite ([`NeighbourFault`]). No I/O: a table read from a file
 //! gets its line numbers from the reader (`config::load_table`), which applies the same checks.
 
+use crate::math::text::Number;
 use std::fmt;
 use std::path::PathBuf;
 
@@ -95,8 +96,9 @@ impl fmt::Display for TableProblem {
                 previous,
             } => write!(
                 f,
-                "column {column} must be strictly increasing: row {row} has {value} after \
-                 {previous}"
+                "column {column} must be strictly increasing: row {row} has {} after {}",
+                Number(*value),
+                Number(*previous)
             ),
             TableProblem::LengthMismatch {
                 column,
@@ -105,7 +107,8 @@ impl fmt::Display for TableProblem {
             } => write!(f, "column {column} has {len} values, expected {expected}"),
             TableProblem::NonFinite { column, row, value } => write!(
                 f,
-                "column {column}: every value must be finite: row {row} has {value}"
+                "column {column}: every value must be finite: row {row} has {}",
+                Number(*value)
             ),
             TableProblem::Neighbours {
                 column,
@@ -183,21 +186,5 @@ impl fmt::Display for NeighbourFault {
                 "interpolating between neighbouring values must stay finite"
             }
         })
-    }
-}
-
-/// A value for a message: as `Display` writes it for ordinary magnitudes, in exponent form
-/// for huge and tiny ones (`1e308`, not 309 digits).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Number(pub(crate) f64);
-
-impl fmt::Display for Number {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let v = self.0;
-        if v == 0.0 || (1e-5..1e16).contains(&v.abs()) {
-            write!(f, "{v}")
-        } else {
-            write!(f, "{v:e}")
-        }
     }
 }

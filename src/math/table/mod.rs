@@ -7,7 +7,6 @@ mod column_pair;
 mod error;
 
 pub use column_pair::ColumnPair;
-pub(crate) use error::Number;
 pub use error::{NeighbourFault, TableError, TableProblem};
 
 use serde::Deserialize;
