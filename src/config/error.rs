@@ -20,6 +20,25 @@ pub enum ConfigError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// The file is larger than an input file may be ([`MAX_TOML_BYTES`](super::MAX_TOML_BYTES)
+    /// for a vehicle or scenario file, [`MAX_TABLE_BYTES`](super::MAX_TABLE_BYTES) for a CSV
+    /// table): rejected before it is read into memory.
+    #[error(
+        "{}: must be at most {limit} bytes ({} MiB), the limit of {what}, got {}",
+        path.display(),
+        limit >> 20,
+        size.map_or_else(|| format!("more than {limit} bytes"), |s| format!("{s} bytes"))
+    )]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// What kind of input file it is, for the message ("a TOML input file").
+        what: &'static str,
+        /// The limit, bytes.
+        limit: u64,
+        /// The file's size, bytes, when the file system knows it (not for a pipe or a device).
+        size: Option<u64>,
+    },
     /// The file is not valid TOML or does not match the expected structure (unknown key, wrong
     /// type, missing key). The message is the TOML parser's, with its line and column.
     #[error("{}: {message}", path.display())]
@@ -69,6 +88,7 @@ impl ConfigError {
     pub fn path(&self) -> &Path {
         match self {
             ConfigError::Io { path, .. }
+            | ConfigError::TooLarge { path, .. }
             | ConfigError::Parse { path, .. }
             | ConfigError::Invalid { path, .. }
             | ConfigError::Table { path, .. } => path,

@@ -25,7 +25,7 @@ pub use scenario::{
     UnderwaterPhaseConfig, UntilConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
     ZigzagScenarioConfig,
 };
-pub use source::Source;
+pub use source::{MAX_ARRAY_ITEMS, MAX_TABLE_BYTES, MAX_TOML_BYTES, Source};
 pub use table_file::{XColumn, load_table, read_table};
 pub(crate) use vehicle::positive;
 pub use vehicle::{

@@ -1,6 +1,7 @@
 //! A parsed TOML source kept beside its text so that validation errors can point at lines.
 
 use super::ConfigError;
+use crate::math::cut;
 use serde::de::DeserializeOwned;
 use std::fmt::Display;
 use std::path::{Path, PathBuf};
@@ -14,13 +15,59 @@ pub struct Source {
     text: String,
 }
 
+/// The largest vehicle or scenario file read, bytes (4 MiB: a schedule of 100 000 points is
+/// about 2 MiB). A larger file is rejected before it is read ([`ConfigError::TooLarge`]).
+pub const MAX_TOML_BYTES: u64 = 4 << 20;
+
+/// The largest CSV table read (aerodynamic, thrust, rotor and CFD tables), bytes: the CFD
+/// reader's limit (estimate, the layer below), 16 MiB.
+pub use crate::estimate::MAX_TABLE_BYTES;
+
+/// The most items an array of a vehicle or scenario file may hold (a signal's `points`, a
+/// sweep's list): a longer one is an error naming its key and line.
+pub const MAX_ARRAY_ITEMS: usize = 100_000;
+
+/// Reads at most `limit` bytes of a file as UTF-8 text; a longer file (or a device that never
+/// ends, such as `/dev/zero`) is [`ConfigError::TooLarge`] without reading more than
+/// `limit + 1` bytes.
+pub(crate) fn read_bounded(
+    path: &Path,
+    limit: u64,
+    what: &'static str,
+) -> Result<String, ConfigError> {
+    use std::io::Read;
+    let io = |source| ConfigError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let meta = file.metadata().map_err(io)?;
+    let too_large = |size| ConfigError::TooLarge {
+        path: path.to_path_buf(),
+        what,
+        limit,
+        size,
+    };
+    if meta.is_file() && meta.len() > limit {
+        return Err(too_large(Some(meta.len())));
+    }
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(meta.is_file().then_some(meta.len())));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not valid UTF-8 ({})", e.utf8_error()),
+        ))
+    })
+}
+
 impl Source {
-    /// Reads a file.
+    /// Reads a file of at most [`MAX_TOML_BYTES`].
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_bounded(path, MAX_TOML_BYTES, "a TOML input file")?;
         Ok(Self::from_text(path, text))
     }
 
@@ -60,11 +107,32 @@ impl Source {
     }
 
     /// Parses into `T` (serde, deny_unknown_fields in `T`), then rejects any non-finite
-    /// number anywhere in the file, naming its key.
+    /// number anywhere in the file, naming its key. An array longer than [`MAX_ARRAY_ITEMS`]
+    /// is rejected first, naming its key.
     pub fn parse<T: DeserializeOwned>(&self) -> Result<T, ConfigError> {
+        if let Ok(doc) = DeTable::parse(&self.text) {
+            let mut key = String::new();
+            if let Some((k, len, span)) = first_long_array_table(doc.get_ref(), &mut key) {
+                return Err(ConfigError::Invalid {
+                    path: self.path.clone(),
+                    line: Some(self.line_of(span)),
+                    key: k,
+                    constraint: format!("an array of at most {MAX_ARRAY_ITEMS} items"),
+                    value: format!("{len} items"),
+                });
+            }
+        }
         let value: T = toml::from_str(&self.text).map_err(|e| ConfigError::Parse {
             path: self.path.clone(),
-            message: e.to_string().trim_end().to_string(),
+            // The parser quotes the offending line whole: each line is cut to what a message
+            // echoes.
+            message: e
+                .to_string()
+                .trim_end()
+                .lines()
+                .map(cut)
+                .collect::<Vec<_>>()
+                .join("\n"),
         })?;
         if let Ok(doc) = DeTable::parse(&self.text) {
             let mut key = String::new();
@@ -182,6 +250,42 @@ fn locate(table: &DeTable<'_>, key: &str) -> Option<usize> {
     span
 }
 
+fn first_long_array_table(t: &DeTable<'_>, key: &mut String) -> Option<(String, usize, usize)> {
+    for (name, value) in t.iter() {
+        let len = key.len();
+        if !key.is_empty() {
+            key.push('.');
+        }
+        key.push_str(name.get_ref());
+        if let Some(hit) = first_long_array(value, key) {
+            return Some(hit);
+        }
+        key.truncate(len);
+    }
+    None
+}
+
+fn first_long_array(v: &Spanned<DeValue<'_>>, key: &mut String) -> Option<(String, usize, usize)> {
+    match v.get_ref() {
+        DeValue::Array(a) if a.len() > MAX_ARRAY_ITEMS => {
+            Some((key.clone(), a.len(), v.span().start))
+        }
+        DeValue::Array(a) => {
+            for (i, item) in a.iter().enumerate() {
+                let len = key.len();
+                key.push_str(&format!("[{i}]"));
+                if let Some(hit) = first_long_array(item, key) {
+                    return Some(hit);
+                }
+                key.truncate(len);
+            }
+            None
+        }
+        DeValue::Table(t) => first_long_array_table(t, key),
+        _ => None,
+    }
+}
+
 fn first_non_finite_table(t: &DeTable<'_>, key: &mut String) -> Option<(String, String, usize)> {
     for (name, value) in t.iter() {
         let len = key.len();
@@ -253,6 +357,50 @@ mod tests {
         assert_eq!(s.line("surf[1].area_m2"), Some(8));
         assert_eq!(s.line("surf[1].area_m2[1]"), Some(8));
         assert_eq!(s.line("nope"), None);
+    }
+
+    #[test]
+    fn rejects_an_array_beyond_the_limit_by_key_line_and_length() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct T {
+            s: S,
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct S {
+            points: Vec<[f64; 2]>,
+        }
+        let n = MAX_ARRAY_ITEMS + 1;
+        let text = format!("\n[s]\npoints = [{}]\n", "[0, 1],".repeat(n));
+        let e = src(&text).parse::<T>().unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!("v.toml:3: s.points must be an array of at most {MAX_ARRAY_ITEMS} items, got {n} items")
+        );
+        let text = format!("[s]\npoints = [{}]\n", "[0, 1],".repeat(MAX_ARRAY_ITEMS));
+        assert!(src(&text).parse::<T>().is_ok());
+    }
+
+    #[test]
+    fn a_file_beyond_the_limit_is_rejected_without_reading_it_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let big = dir.path().join("big.toml");
+        std::fs::write(&big, vec![b'#'; MAX_TOML_BYTES as usize + 1]).unwrap();
+        let e = Source::load(&big).unwrap_err().to_string();
+        assert!(
+            e.ends_with(&format!(
+                "big.toml: must be at most {MAX_TOML_BYTES} bytes (4 MiB), the limit of a TOML \
+                 input file, got {} bytes",
+                MAX_TOML_BYTES + 1
+            )),
+            "{e}"
+        );
+        std::fs::write(&big, vec![b'#'; MAX_TOML_BYTES as usize]).unwrap();
+        assert!(Source::load(&big).is_ok());
+        // A device that never ends is cut at the limit.
+        let e = Source::load(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(e.contains("got more than 4194304 bytes"), "{e}");
     }
 
     #[test]

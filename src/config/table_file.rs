@@ -4,7 +4,9 @@
 //! math's, applied here row by row so that each message carries its line.
 
 use super::ConfigError;
-use crate::math::{Extrapolation, NeighbourFault, Number, Table};
+use super::source::{MAX_TABLE_BYTES, read_bounded};
+use crate::estimate::content_lines;
+use crate::math::{Extrapolation, NeighbourFault, Number, Table, cut};
 use std::path::Path;
 
 /// A column accepted as the table's x, with the factor converting its unit to SI
@@ -28,11 +30,8 @@ pub fn load_table(
     y: &[&str],
     extrapolation: Extrapolation,
 ) -> Result<Table, ConfigError> {
-    let file = std::fs::File::open(path).map_err(|source| ConfigError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    read_table(path, file, x, y, extrapolation)
+    let text = read_bounded(path, MAX_TABLE_BYTES, "a CSV table")?;
+    read_table(path, text.as_bytes(), x, y, extrapolation)
 }
 
 /// [`load_table`] on text from any reader (a buffer in memory, for tests and fuzzing): the
@@ -76,26 +75,50 @@ pub fn read_table(
     y: &[&str],
     extrapolation: Extrapolation,
 ) -> Result<Table, ConfigError> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    reader
+        .take(MAX_TABLE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|source| ConfigError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    if bytes.len() as u64 > MAX_TABLE_BYTES {
+        return Err(ConfigError::TooLarge {
+            path: path.to_path_buf(),
+            what: "a CSV table",
+            limit: MAX_TABLE_BYTES,
+            size: None,
+        });
+    }
+    let text = String::from_utf8_lossy(&bytes);
+    // csv's own comment skipping loses the physical line numbers (a record's position is where
+    // the comments before it start), so comment and blank lines are dropped here and each kept
+    // line remembers its line in the file.
+    let (text, physical) = content_lines(&text);
+    let physical_line = |p: Option<&csv::Position>| {
+        p.and_then(|p| physical.get((p.line() as usize).checked_sub(1)?).copied())
+    };
     let err = |line: Option<u64>, message: String| ConfigError::Table {
         path: path.to_path_buf(),
         line: line.map(|l| l as usize),
         message,
     };
     let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .has_headers(true)
-        .from_reader(reader);
+        .from_reader(text.as_bytes());
     let header = rdr
         .headers()
         .map_err(|e| {
             err(
-                e.position().map(|p| p.line()),
-                format!("cannot read the header: {e}"),
+                physical_line(e.position()),
+                format!("cannot read the header: {}", cut(&e.to_string())),
             )
         })?
         .clone();
-    let header_line = header.position().map_or(1, |p| p.line());
+    let header_line = physical_line(header.position()).unwrap_or(1);
     let want = || {
         let xs: Vec<&str> = x.iter().map(|c| c.name).collect();
         format!("{} and {}", xs.join(" or "), y.join(", "))
@@ -106,7 +129,7 @@ pub fn read_table(
             format!("empty table: expected a header naming {}", want()),
         ));
     }
-    let found = header.iter().collect::<Vec<_>>().join(",");
+    let found = cut(&header.iter().collect::<Vec<_>>().join(","));
     let (x_idx, x_col) = x
         .iter()
         .find_map(|c| header.iter().position(|h| h == c.name).map(|i| (i, *c)))
@@ -134,18 +157,18 @@ pub fn read_table(
     for rec in rdr.records() {
         let rec = rec.map_err(|e| {
             err(
-                e.position().map(|p| p.line()),
-                format!("malformed row: {e}"),
+                physical_line(e.position()),
+                format!("malformed row: {}", cut(&e.to_string())),
             )
         })?;
-        let line = rec.position().map(|p| p.line());
+        let line = physical_line(rec.position());
         let parse = |idx: usize, name: &str| -> Result<f64, ConfigError> {
             let raw = rec.get(idx).unwrap_or("");
             match raw.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
                 _ => Err(err(
                     line,
-                    format!("column {name}: expected a finite number, got {raw:?}"),
+                    format!("column {name}: expected a finite number, got {:?}", cut(raw)),
                 )),
             }
         };
@@ -157,8 +180,10 @@ pub fn read_table(
             return Err(err(
                 line,
                 format!(
-                    "column {}: must be strictly increasing, got {raw} after {prev_raw}",
+                    "column {}: must be strictly increasing, got {} after {}",
                     x_col.name,
+                    Number(raw),
+                    Number(prev_raw),
                 ),
             ));
         }
@@ -272,6 +297,39 @@ mod tests {
                 (a, b) => panic!("{text:?}: file gave {a:?}, reader gave {b:?}"),
             }
         }
+    }
+
+    #[test]
+    fn lines_count_the_comments_before_the_header_and_between_rows() {
+        let f = write("# a table\n# of lift\n\nalpha,cl\n0,0\n");
+        let e = load_table(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(":4: header must name columns alpha_deg and cl"), "{e}");
+        let f = write("# a table\nalpha_deg,cl\n0,0\n# stall\n\n10,x\n");
+        let e = load_table(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(":6: column cl: expected a finite number"), "{e}");
+    }
+
+    #[test]
+    fn echoes_are_cut_and_huge_numbers_short() {
+        let long = "9".repeat(400);
+        let f = write(&format!("alpha_deg,cl\n0,0\n10,{long}x\n"));
+        let e = load_table(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
+        assert!(e.len() < 250, "{} characters: {e}", e.len());
+        assert!(e.contains("more characters)"), "{e}");
+        let f = write("alpha_deg,cl\n1e300,0\n1e200,1\n");
+        let e = load_table(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.ends_with(":3: column alpha_deg: must be strictly increasing, got 1e200 after 1e300"),
+            "{e}"
+        );
     }
 
     #[test]

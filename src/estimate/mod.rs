@@ -79,7 +79,8 @@ mod table;
 pub(crate) use error::Line;
 pub use error::{EstimateError, FitProblem};
 pub use fit::{DampingFit, FitModel, FitOptions, RSquared, Sign, TermFit};
-pub use table::{Axis, CFD_HEADER, CfdRow, CfdTable, FORCE_LETTERS};
+pub(crate) use table::content_lines;
+pub use table::{Axis, CFD_HEADER, MAX_TABLE_BYTES, CfdRow, CfdTable, FORCE_LETTERS};
 
 use std::path::Path;
 

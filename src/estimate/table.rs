@@ -98,16 +98,21 @@ impl CfdTable {
     /// with the 1-based line (the header is line 1 when nothing precedes it; comment lines are
     /// counted) for anything malformed.
     pub fn load(path: &Path) -> Result<Self, EstimateError> {
-        let file = std::fs::File::open(path).map_err(|source| EstimateError::Io {
+        let io = |source| EstimateError::Io {
             path: path.to_path_buf(),
             source,
-        })?;
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let meta = file.metadata().map_err(io)?;
+        if meta.is_file() && meta.len() > MAX_TABLE_BYTES {
+            return Err(too_large(path, Some(meta.len())));
+        }
         Self::from_reader(path, std::io::BufReader::new(file))
     }
 
     /// Parses a CFD table from any reader; `path` is used in messages (and recorded as the
     /// table's source).
-    pub fn from_reader(path: &Path, mut reader: impl Read) -> Result<Self, EstimateError> {
+    pub fn from_reader(path: &Path, reader: impl Read) -> Result<Self, EstimateError> {
         let err = |line: Option<u64>, message: String| EstimateError::Table {
             path: path.to_path_buf(),
             line: line.map(|l| l as usize),
@@ -115,11 +120,15 @@ impl CfdTable {
         };
         let mut bytes = Vec::new();
         reader
+            .take(MAX_TABLE_BYTES + 1)
             .read_to_end(&mut bytes)
             .map_err(|source| EstimateError::Io {
                 path: path.to_path_buf(),
                 source,
             })?;
+        if bytes.len() as u64 > MAX_TABLE_BYTES {
+            return Err(too_large(path, None));
+        }
         let text = String::from_utf8(bytes).map_err(|e| {
             let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
             let line = valid.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
@@ -271,9 +280,26 @@ impl CfdTable {
     }
 }
 
+/// The largest CSV table read, bytes (16 MiB, some 500 000 rows): a CFD table here, and every
+/// table a vehicle file names (`config::load_table`). A larger file is rejected before it is
+/// read whole.
+pub const MAX_TABLE_BYTES: u64 = 16 << 20;
+
+/// The error for a table beyond [`MAX_TABLE_BYTES`]; `size` is the file's when known.
+fn too_large(path: &Path, size: Option<u64>) -> EstimateError {
+    EstimateError::Table {
+        path: path.to_path_buf(),
+        line: None,
+        message: format!(
+            "must be at most {MAX_TABLE_BYTES} bytes (16 MiB), the limit of a CSV table, got {}",
+            size.map_or_else(|| format!("more than {MAX_TABLE_BYTES} bytes"), |s| format!("{s} bytes"))
+        ),
+    }
+}
+
 /// The lines that hold data (not blank, not comments: first non-blank character `#`), joined,
 /// and the 1-based physical line number of each. A UTF-8 byte-order mark is dropped.
-fn content_lines(text: &str) -> (String, Vec<u64>) {
+pub(crate) fn content_lines(text: &str) -> (String, Vec<u64>) {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut out = String::with_capacity(text.len());
     let mut physical = Vec::new();
@@ -302,6 +328,19 @@ fn shown(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_table_beyond_the_limit_is_rejected_unread() {
+        let endless = std::io::repeat(b'0').take(MAX_TABLE_BYTES + 10);
+        let e = CfdTable::from_reader(Path::new("cfd.csv"), endless)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "cfd.csv: must be at most 16777216 bytes (16 MiB), the limit of a CSV table, got \
+             more than 16777216 bytes"
+        );
+    }
 
     const HEADER: &str = "axis,velocity,x_n,y_n,z_n,k_n_m,m_n_m,n_n_m\n";
 

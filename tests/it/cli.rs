@@ -544,3 +544,88 @@ fn list_of_a_directory_that_cannot_be_read_is_exit_2() {
         assert!(stdout(&o).is_empty(), "{dir}: printed a listing");
     }
 }
+
+#[test]
+fn oversized_inputs_are_exit_2_naming_the_file_the_limit_and_the_size() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out_dir = tmp.path().join("out");
+    let run = |scenario: &Path| {
+        acutus([
+            OsStr::new("run"),
+            scenario.as_os_str(),
+            OsStr::new("-o"),
+            out_dir.as_os_str(),
+        ])
+    };
+    // 1.2 million inline points: some 10 MB, beyond the 4 MiB of a TOML input file.
+    let cyl = cylinder_path();
+    let points = "[0.0, 0.0], ".repeat(1_200_000);
+    let big = write_scenario(
+        tmp.path(),
+        "big.toml",
+        cyl.to_str().unwrap(),
+        &format!("\n[extra]\nrudder = {{ points = [{points}] }}"),
+    );
+    let size = std::fs::metadata(&big).unwrap().len();
+    let out = run(&big);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!(
+            "big.toml: must be at most 4194304 bytes (4 MiB), the limit of a TOML input file, got {size} bytes"
+        )),
+        "{err}"
+    );
+    assert!(!err.contains("panicked") && !out_dir.exists(), "{err}");
+
+    // Within the size limit, an array of 150 000 points is beyond the 100 000 items of one array.
+    let p = tmp.path().join("long.toml");
+    let points = "[0.0, 0.0],".repeat(150_000);
+    std::fs::write(
+        &p,
+        format!(
+            "kind = \"schedule\"\nvehicle = '{}'\nduration_s = 1.0\n\n[schedule]\n\
+             surface_deg.rudder = {{ points = [{points}] }}\n",
+            cyl.display()
+        ),
+    )
+    .unwrap();
+    let out = run(&p);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains(
+            "long.toml:6: schedule.surface_deg.rudder.points must be an array of at most \
+             100000 items, got 150000 items"
+        ),
+        "{err}"
+    );
+
+    // A table beyond 16 MiB, named by the vehicle that uses it.
+    let veh = std::fs::read_to_string(root().join("tests/data/bad/v-table-wrong-header.toml"))
+        .unwrap()
+        .replace("tables/cl_cd_wrong_header.csv", "huge.csv");
+    std::fs::write(tmp.path().join("v.toml"), veh).unwrap();
+    let mut table = String::from("alpha_deg,cl,cd\n");
+    let mut k = 0u64;
+    while table.len() <= 16 << 20 {
+        table.push_str(&format!("{k},0.5,0.25\n"));
+        k += 1;
+    }
+    std::fs::write(tmp.path().join("huge.csv"), &table).unwrap();
+    let out = acutus([OsStr::new("check"), tmp.path().join("v.toml").as_os_str()]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!(
+            "huge.csv: must be at most 16777216 bytes (16 MiB), the limit of a CSV table, got {} bytes",
+            table.len()
+        )),
+        "{err}"
+    );
+
+    // A device that never ends is read up to the limit only.
+    let out = run(Path::new("/dev/zero"));
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert!(stderr(&out).contains("/dev/zero: must be at most 4194304 bytes"));
+}
