@@ -39,13 +39,12 @@ pub(super) fn from_source(
     if let Some(dt) = overrides.dt_s
         && !(dt.is_finite() && dt > 0.0)
     {
-        return Err(ConfigError::Invalid {
-            path: PathBuf::from("command line"),
-            line: None,
-            key: "--dt".into(),
-            constraint: "a finite number of seconds > 0".into(),
-            value: dt.to_string(),
-        });
+        return Err(dt_invalid(
+            src,
+            true,
+            "a finite number of seconds > 0",
+            dt,
+        ));
     }
     from_config(&cfg, src, overrides, vehicle)
 }
@@ -72,6 +71,7 @@ fn from_config(
         file: &file,
         vehicle_path: &vehicle_path,
         settings: &settings,
+        dt_from_cli: overrides.dt_s.is_some(),
         name: &name,
         euler,
         initial: &initial,
@@ -106,10 +106,37 @@ fn run_settings(
     let settings = RunSettings::new(dt_s, c.duration_s)
         .and_then(|s| s.with_start_time_s(c.start_time_s))
         .and_then(|s| s.with_decimation(c.output.decimation))
-        .map_err(|e| src.invalid(e.key, e.constraint, e.value))?;
+        .map_err(|e| {
+            if e.key == "dt_s" {
+                dt_invalid(src, overrides.dt_s.is_some(), e.constraint, e.value)
+            } else {
+                src.invalid(e.key, e.constraint, e.value)
+            }
+        })?;
     Ok(settings
         .with_method(c.integrator)
         .with_input_timing(c.input_timing))
+}
+
+/// A step out of its range, blamed on where it came from: `--dt` on the command line when the
+/// caller overrode the file's step (`from_cli`), else the file's `dt_s` with its line.
+fn dt_invalid(
+    src: &Source,
+    from_cli: bool,
+    constraint: impl std::fmt::Display,
+    value: impl std::fmt::Display,
+) -> ConfigError {
+    if from_cli {
+        ConfigError::Invalid {
+            path: PathBuf::from("command line"),
+            line: None,
+            key: "--dt".into(),
+            constraint: constraint.to_string(),
+            value: value.to_string(),
+        }
+    } else {
+        src.invalid("dt_s", constraint, value)
+    }
 }
 
 /// The initial attitude, from degrees or radians (not both).
@@ -200,6 +227,8 @@ struct Ctx<'a> {
     file: &'a VehicleFile,
     vehicle_path: &'a Path,
     settings: &'a RunSettings,
+    /// Whether the step came from the command line (`--dt`), for messages.
+    dt_from_cli: bool,
     /// The scenario's name.
     name: &'a str,
     /// The initial attitude as given.
@@ -400,8 +429,9 @@ fn check_autopilot_period(ctx: &Ctx<'_>, autopilot: &Autopilot) -> Result<(), Co
     if let Some(rate) = autopilot.rate_hz()
         && rate * dt > 1.0 + 1e-9
     {
-        return Err(ctx.src.invalid(
-            "dt_s",
+        return Err(dt_invalid(
+            ctx.src,
+            ctx.dt_from_cli,
             format!("<= the autopilot's period 1/{rate} Hz = {} s", 1.0 / rate),
             dt,
         ));

@@ -629,3 +629,29 @@ fn oversized_inputs_are_exit_2_naming_the_file_the_limit_and_the_size() {
     assert_eq!(code(&out), 2, "{}", stderr(&out));
     assert!(stderr(&out).contains("/dev/zero: must be at most 4194304 bytes"));
 }
+
+#[test]
+fn a_bad_dt_from_the_command_line_is_blamed_on_dt_not_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Each bound of the step: above the duration (20 s), above the autopilot's period (4 ms).
+    for (dt, constraint) in [
+        ("30", "--dt must be <= duration_s (20 s), got 30"),
+        ("0.005", "--dt must be <= the autopilot's period 1/250 Hz = 0.004 s, got 0.005"),
+    ] {
+        let out = acutus([
+            "run",
+            "data/scenarios/hover.toml",
+            "--dt",
+            dt,
+            "-o",
+            tmp.path().to_str().unwrap(),
+        ]);
+        assert_eq!(code(&out), 2, "{}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains(&format!("command line: {constraint}")), "{err}");
+        assert!(!err.contains("hover.toml"), "blamed on the file: {err}");
+    }
+    // The same step written in the file is the file's, with its line.
+    let out = acutus(["check", "tests/data/bad/s-hover-dt-above-autopilot-period.toml"]);
+    assert!(stderr(&out).contains("s-hover-dt-above-autopilot-period.toml:"));
+}
