@@ -139,6 +139,8 @@ mod tests {
             t_s: 1.0,
             last_t_s: 0.99,
             last_state: Box::new(crate::vehicle::StateVector::zeros()),
+            dt_s: 0.01,
+            method: crate::integrator::Method::Rk4,
         };
         let sim: Error = RunError::Sim(diverged).into();
         assert_eq!(sim.exit_code(), 1);

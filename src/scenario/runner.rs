@@ -3,7 +3,8 @@
 
 use super::settings::RunSettings;
 use crate::config::InputTiming;
-use crate::integrator::ButcherTableau;
+use crate::integrator::{ButcherTableau, Method};
+use crate::math::Number;
 use crate::output::OutputError;
 use crate::stepping::Stepper;
 use crate::vehicle::{Inputs, State, StateVector, Vehicle};
@@ -174,10 +175,18 @@ impl Observer for NoObserver {
 #[derive(Debug, Clone, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
-    /// The state became non-finite.
+    /// The state became non-finite. The message gives the times to the step's decimals, the
+    /// state in exponent form and what to try: a smaller fixed step (half this one) and, for
+    /// a method of lower order, `integrator = "rk4"`, whose stability region is the largest
+    /// of the methods available.
     #[error(
-        "simulation diverged: the state became non-finite in the step from t = {last_t_s} s to t = {t_s} s; last finite state: {}",
-        describe(last_state)
+        "simulation diverged: the state became non-finite in the step from t = {} s to t = {} s \
+         ({method}, dt = {} s); last finite state: {}; {}",
+        StepTime { t_s: *last_t_s, dt_s: *dt_s },
+        StepTime { t_s: *t_s, dt_s: *dt_s },
+        Number(*dt_s),
+        describe(last_state),
+        hint(*dt_s, *method)
     )]
     Diverged {
         /// End time of the failed step, s.
@@ -186,14 +195,59 @@ pub enum SimError {
         last_t_s: f64,
         /// The last finite state.
         last_state: Box<StateVector>,
+        /// The run's fixed step, s.
+        dt_s: f64,
+        /// The run's integration method.
+        method: Method,
     },
+}
+
+/// What to try after a divergence: the fixed step halved (`--dt` on the command line, `dt_s`
+/// in the file), and RK4 when the method is of lower order (along the negative real axis its
+/// stability region reaches h·λ = −2.79, Euler's and Heun's −2, BS3's −2.51).
+fn hint(dt_s: f64, method: Method) -> String {
+    let half = Number(dt_s / 2.0);
+    match method {
+        Method::Rk4 => format!("try a smaller step (--dt {half}, or dt_s = {half} in the file)"),
+        _ => format!(
+            "try a smaller step (--dt {half}, or dt_s = {half} in the file) or integrator = \"rk4\""
+        ),
+    }
+}
+
+/// A time on a run's grid, written with the decimals its step needs (`0.30 s` at dt = 0.01 s,
+/// not `0.30000000000000004 s`); a time off the grid (a step split at an event) in full.
+struct StepTime {
+    t_s: f64,
+    dt_s: f64,
+}
+
+impl std::fmt::Display for StepTime {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (t, dt) = (self.t_s, self.dt_s);
+        let decimals = (0..=12usize).find(|&d| {
+            let scale = 10f64.powi(d as i32);
+            ((dt * scale).round() / scale - dt).abs() <= 1e-9 * dt
+        });
+        match decimals {
+            Some(d) => {
+                let scale = 10f64.powi(d as i32);
+                if ((t * scale).round() / scale - t).abs() <= 1e-9 * dt {
+                    return write!(f, "{t:.d$}");
+                }
+                write!(f, "{}", Number(t))
+            }
+            None => write!(f, "{}", Number(t)),
+        }
+    }
 }
 
 fn describe(x: &StateVector) -> String {
     let s = State::from_vector(x);
     let e = s.euler();
     format!(
-        "x={:.6} y={:.6} z={:.6} m, phi={:.4} theta={:.4} psi={:.4} rad, u={:.6} v={:.6} w={:.6} m/s, p={:.6} q={:.6} r={:.6} rad/s",
+        "x={:.6e} y={:.6e} z={:.6e} m, phi={:.4} theta={:.4} psi={:.4} rad, u={:.6e} v={:.6e} \
+         w={:.6e} m/s, p={:.6e} q={:.6e} r={:.6e} rad/s",
         s.p_n_m.x,
         s.p_n_m.y,
         s.p_n_m.z,
@@ -299,6 +353,8 @@ pub fn simulate<D: Driver, O: Observer>(
         t_s,
         last_t_s,
         last_state: Box::new(*x),
+        dt_s: settings.dt_s(),
+        method: settings.method(),
     };
     observe(settings.time(0), &x, true, driver, observer)?;
     for k in 0..n {
@@ -384,4 +440,45 @@ pub fn simulate<D: Driver, O: Observer>(
         state: x,
         steps: n,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn diverged(t_s: f64, last_t_s: f64, dt_s: f64, method: Method) -> String {
+        let mut x = StateVector::zeros();
+        x[0] = 1e300;
+        x[7] = -5e-324;
+        SimError::Diverged {
+            t_s,
+            last_t_s,
+            last_state: Box::new(x),
+            dt_s,
+            method,
+        }
+        .to_string()
+    }
+
+    #[test]
+    fn divergence_gives_times_to_the_step_state_in_exponent_form_and_a_hint() {
+        let e = diverged(0.1 + 0.2, 0.29, 0.01, Method::Rk4);
+        assert!(
+            e.contains("from t = 0.29 s to t = 0.30 s (rk4, dt = 0.01 s)"),
+            "{e}"
+        );
+        assert!(e.contains("x=1.000000e300 y=0.000000e0 z=0.000000e0 m"), "{e}");
+        assert!(e.contains("u=-4.940656e-324"), "{e}");
+        assert!(e.len() < 450, "{} characters: {e}", e.len());
+        assert!(
+            e.ends_with("try a smaller step (--dt 0.005, or dt_s = 0.005 in the file)"),
+            "{e}"
+        );
+        let e = diverged(2.5, 2.0, 0.5, Method::Euler);
+        assert!(e.contains("from t = 2.0 s to t = 2.5 s (euler"), "{e}");
+        assert!(e.ends_with("(--dt 0.25, or dt_s = 0.25 in the file) or integrator = \"rk4\""));
+        // A step ended at an event, off the grid, is written in full.
+        let e = diverged(0.123456789, 0.12, 0.01, Method::Rk4);
+        assert!(e.contains("to t = 0.123456789 s"), "{e}");
+    }
 }

@@ -390,8 +390,12 @@ fn diverging_run_is_exit_1_and_keeps_only_the_diverged_series() {
     let err = stderr(&out);
     assert!(err.contains("diverged"), "{err}");
     assert!(
-        err.contains(&format!("t = {last_t} s to t = {t_fail} s")),
+        err.contains(&format!("t = {last_t:.2} s to t = {t_fail:.2} s (rk4, dt = 0.01 s)")),
         "expected the times {last_t} and {t_fail} s in: {err}"
+    );
+    assert!(
+        err.contains("try a smaller step (--dt 0.005, or dt_s = 0.005 in the file)"),
+        "{err}"
     );
     assert_eq!(listing(&out_dir), ["dive.diverged.csv"].map(String::from));
     // Every finite sample was kept, up to the last one before the failed step.
