@@ -9,6 +9,7 @@ use super::Ctx;
 use crate::actuators::MAX_SURFACES;
 use crate::config::{ConfigError, Interpolation, SignalConfig};
 use crate::control::Autopilot;
+use crate::math::{NeighbourFault, Number};
 use std::collections::BTreeMap;
 
 impl Ctx<'_> {
@@ -42,6 +43,26 @@ impl Ctx<'_> {
                         format!("{points:?}"),
                     )
                 })?;
+                // Linear interpolation computes y_i + (y_{i+1} − y_i)·s: the table's check on
+                // neighbouring values keeps it finite.
+                if s.interpolation == Interpolation::Linear
+                    && let Some((i, fault)) = points.windows(2).enumerate().find_map(|(i, w)| {
+                        NeighbourFault::of_values(w[0][1], w[1][1]).map(|f| (i + 1, f))
+                    })
+                {
+                    return Err(self.src.invalid(
+                        &format!("{key}.points[{i}]"),
+                        format!(
+                            "a value that linear interpolation can reach from the previous \
+                             point's ({fault})"
+                        ),
+                        format!(
+                            "{} after {}",
+                            Number(points[i][1]),
+                            Number(points[i - 1][1])
+                        ),
+                    ));
+                }
                 Ok(match s.interpolation {
                     Interpolation::Linear => Signal::Linear(b),
                     Interpolation::Step => Signal::Step(b),
