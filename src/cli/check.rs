@@ -288,6 +288,20 @@ fn describe_aerial(file: &VehicleFile, out: &mut dyn Write) -> Result<(), CliErr
             }
         )?,
     }
+    let t = file.transition();
+    writeln!(
+        out,
+        "  transition: arms extend in {} s and retract in {} s, at the surface {}, medium rule {}, minimum dwell {} s, {}",
+        t.extend_s,
+        t.retract_s,
+        format!("{:?}", t.surface).to_lowercase(),
+        format!("{:?}", t.medium).to_lowercase(),
+        t.min_dwell_s,
+        match v.immersion().map(|i| i.size_m()) {
+            Some((l, r)) => format!("hull cylinder {l} m long, radius {r} m (for blend)"),
+            None => "no hull cylinder (blend unavailable)".to_string(),
+        }
+    )?;
     Ok(())
 }
 

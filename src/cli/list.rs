@@ -65,12 +65,47 @@ pub(super) fn list(dir: Option<PathBuf>, out: &mut dyn Write) -> Result<(), CliE
         }
     }
     writeln!(out, "vehicles in {}:", dir.display())?;
-    for (p, name, d) in &vehicles {
-        writeln!(out, "  {:<48} {:<18} {}", p.display(), name, d)?;
-    }
+    print_rows(&vehicles, out)?;
     writeln!(out, "scenarios:")?;
-    for (p, kind, d) in &scenarios {
-        writeln!(out, "  {:<48} {:<15} {}", p.display(), kind, d)?;
+    print_rows(&scenarios, out)?;
+    Ok(())
+}
+
+/// Rows of (path, name or kind, description), each column as wide as its widest entry (in
+/// characters) plus a space, so that long paths keep the columns aligned.
+fn print_rows(rows: &[(PathBuf, String, String)], out: &mut dyn Write) -> std::io::Result<()> {
+    let shown: Vec<(String, &str, &str)> = rows
+        .iter()
+        .map(|(p, n, d)| (p.display().to_string(), n.as_str(), d.as_str()))
+        .collect();
+    let width = |f: &dyn Fn(&(String, &str, &str)) -> usize| shown.iter().map(f).max().unwrap_or(0);
+    let wp = width(&|r| r.0.chars().count());
+    let wn = width(&|r| r.1.chars().count());
+    for (p, n, d) in &shown {
+        writeln!(out, "  {:<wp$} {:<wn$} {}", p, n, d.trim_end())?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_are_as_wide_as_their_longest_entry() {
+        let long = "data/vehicles/a-vehicle-with-a-name-much-longer-than-usual/vehicle.toml";
+        let rows = vec![
+            (PathBuf::from("data/vehicles/a/vehicle.toml"), "a".into(), "first".into()),
+            (PathBuf::from(long), "vehicle-b".into(), "second".into()),
+        ];
+        let mut out = Vec::new();
+        print_rows(&rows, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        // The names and descriptions start in the same column on every line.
+        let col = |l: &str, w: &str| l.find(w).unwrap();
+        assert_eq!(col(lines[0], " a "), col(lines[1], " vehicle-b ") , "{text}");
+        assert_eq!(col(lines[0], "first"), col(lines[1], "second"), "{text}");
+        assert_eq!(lines[1], format!("  {long} vehicle-b second"));
+    }
 }

@@ -64,7 +64,7 @@ pub enum Command {
     Plot(PlotArgs),
     /// Reproduce every figure of the paper (Fig. 6-10) on both vehicle configurations, with the
     /// figures, the CSVs and a Markdown report beside the paper's numbers (report.md).
-    #[command(after_help = "Example:\n  acutus reproduce -o out/reproduce")]
+    #[command(after_help = "Examples:\n  acutus reproduce -o out/reproduce\n  acutus reproduce --quiet")]
     Reproduce(ReproduceArgs),
     /// List the shipped vehicles and scenarios (from ./data, else the crate's data directory).
     #[command(after_help = "Example:\n  acutus list")]
@@ -96,6 +96,9 @@ pub struct ReproduceArgs {
     /// the crate's).
     #[arg(long)]
     pub data: Option<PathBuf>,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// Arguments of `acutus list`.
@@ -215,7 +218,9 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
             let data = a.data.unwrap_or_else(list::default_data_dir);
             let dir = a.output.unwrap_or_else(|| PathBuf::from("out/reproduce"));
             let report = crate::reproduce::reproduce(&data, &dir)?;
-            writeln!(out, "wrote {}", report.display())?;
+            if !a.quiet {
+                writeln!(out, "wrote {}", report.display())?;
+            }
             Ok(())
         }
     }

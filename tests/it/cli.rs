@@ -289,6 +289,19 @@ fn check_prints_the_aerial_part_and_what_hover_needs() {
 }
 
 #[test]
+fn check_prints_the_transition_settings() {
+    let out = acutus(["check", "data/vehicles/acutus/vehicle.toml"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = stdout(&out);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("  transition: "))
+        .unwrap_or_else(|| panic!("no transition line in:\n{text}"));
+    assert!(line.contains("arms extend in 2.5 s and retract in 2 s"), "{line}");
+    assert!(line.contains("medium rule switch"), "{line}");
+}
+
+#[test]
 fn every_shipped_toml_file_checks() {
     let mut files = Vec::new();
     for sub in ["data/scenarios", "data/vehicles"] {
@@ -550,6 +563,32 @@ fn list_of_a_directory_that_cannot_be_read_is_exit_2() {
 }
 
 #[test]
+fn a_bad_dt_from_the_command_line_is_blamed_on_dt_not_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Each bound of the step: above the duration (20 s), above the autopilot's period (4 ms).
+    for (dt, constraint) in [
+        ("30", "--dt must be <= duration_s (20 s), got 30"),
+        ("0.005", "--dt must be <= the autopilot's period 1/250 Hz = 0.004 s, got 0.005"),
+    ] {
+        let out = acutus([
+            "run",
+            "data/scenarios/hover.toml",
+            "--dt",
+            dt,
+            "-o",
+            tmp.path().to_str().unwrap(),
+        ]);
+        assert_eq!(code(&out), 2, "{}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains(&format!("command line: {constraint}")), "{err}");
+        assert!(!err.contains("hover.toml"), "blamed on the file: {err}");
+    }
+    // The same step written in the file is the file's, with its line.
+    let out = acutus(["check", "tests/data/bad/s-hover-dt-above-autopilot-period.toml"]);
+    assert!(stderr(&out).contains("s-hover-dt-above-autopilot-period.toml:"));
+}
+
+#[test]
 fn oversized_inputs_are_exit_2_naming_the_file_the_limit_and_the_size() {
     let tmp = tempfile::tempdir().unwrap();
     let out_dir = tmp.path().join("out");
@@ -635,27 +674,24 @@ fn oversized_inputs_are_exit_2_naming_the_file_the_limit_and_the_size() {
 }
 
 #[test]
-fn a_bad_dt_from_the_command_line_is_blamed_on_dt_not_the_file() {
-    let tmp = tempfile::tempdir().unwrap();
-    // Each bound of the step: above the duration (20 s), above the autopilot's period (4 ms).
-    for (dt, constraint) in [
-        ("30", "--dt must be <= duration_s (20 s), got 30"),
-        ("0.005", "--dt must be <= the autopilot's period 1/250 Hz = 0.004 s, got 0.005"),
-    ] {
-        let out = acutus([
-            "run",
-            "data/scenarios/hover.toml",
-            "--dt",
-            dt,
-            "-o",
-            tmp.path().to_str().unwrap(),
-        ]);
-        assert_eq!(code(&out), 2, "{}", stderr(&out));
-        let err = stderr(&out);
-        assert!(err.contains(&format!("command line: {constraint}")), "{err}");
-        assert!(!err.contains("hover.toml"), "blamed on the file: {err}");
+fn every_command_that_reports_progress_takes_quiet() {
+    for cmd in ["run", "plot", "reproduce"] {
+        let out = acutus([cmd, "--help"]);
+        assert_eq!(code(&out), 0);
+        assert!(stdout(&out).contains("-q, --quiet"), "{cmd}: {}", stdout(&out));
     }
-    // The same step written in the file is the file's, with its line.
-    let out = acutus(["check", "tests/data/bad/s-hover-dt-above-autopilot-period.toml"]);
-    assert!(stderr(&out).contains("s-hover-dt-above-autopilot-period.toml:"));
+    // Accepted, not a usage error: the run fails on its data directory instead.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = acutus([
+        OsStr::new("reproduce"),
+        OsStr::new("--quiet"),
+        OsStr::new("--data"),
+        OsStr::new("/nonexistent-acutus-data"),
+        OsStr::new("-o"),
+        tmp.path().join("out").as_os_str(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(!err.contains("unexpected argument"), "{err}");
+    assert!(err.contains("/nonexistent-acutus-data"), "{err}");
 }
