@@ -167,9 +167,11 @@ pub struct EnvironmentConfig {
     /// ρ_w, kg/m³ (default 1000, fresh water).
     #[serde(default = "default_water")]
     pub water_density_kg_m3: f64,
-    /// ρ_a, kg/m³ (default 1.225).
-    #[serde(default = "default_air")]
-    pub air_density_kg_m3: f64,
+    /// No longer read: the aerial drag and rotor curves are SI coefficients and tables that
+    /// already hold the air density. Kept in the parse only to reject the key with that reason
+    /// (an unknown-field error would not say why).
+    #[serde(default)]
+    pub air_density_kg_m3: Option<f64>,
 }
 
 fn default_gravity() -> f64 {
@@ -177,9 +179,6 @@ fn default_gravity() -> f64 {
 }
 fn default_water() -> f64 {
     Environment::default().water_density_kg_m3
-}
-fn default_air() -> f64 {
-    Environment::default().air_density_kg_m3
 }
 fn yes() -> bool {
     true
@@ -190,7 +189,7 @@ impl Default for EnvironmentConfig {
         Self {
             gravity_m_s2: default_gravity(),
             water_density_kg_m3: default_water(),
-            air_density_kg_m3: default_air(),
+            air_density_kg_m3: None,
         }
     }
 }
@@ -323,11 +322,17 @@ impl VehicleConfig {
             "environment.water_density_kg_m3",
             env.water_density_kg_m3,
         )?;
-        positive(src, "environment.air_density_kg_m3", env.air_density_kg_m3)?;
+        if let Some(rho) = env.air_density_kg_m3 {
+            return Err(src.invalid(
+                "environment.air_density_kg_m3",
+                "absent: it is not read (aerial drag and rotor curves are SI coefficients and \
+                 tables that hold the air density); remove the key",
+                rho,
+            ));
+        }
         let environment = Environment {
             gravity_m_s2: env.gravity_m_s2,
             water_density_kg_m3: env.water_density_kg_m3,
-            air_density_kg_m3: env.air_density_kg_m3,
         };
 
         let rb = &self.rigid_body;

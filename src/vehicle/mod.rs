@@ -44,20 +44,17 @@ use crate::math::rotation_from_wxyz;
 pub struct Environment {
     /// Gravitational acceleration g, m/s².
     pub gravity_m_s2: f64,
-    /// Water density ρ_w, kg/m³.
+    /// Water density ρ_w, kg/m³. (Air has no density here: the aerial drag and the rotor
+    /// curves are SI coefficients and tables that hold it.)
     pub water_density_kg_m3: f64,
-    /// Air density ρ_a, kg/m³.
-    pub air_density_kg_m3: f64,
 }
 
 impl Default for Environment {
-    /// g = 9.81 m/s², fresh water 1000 kg/m³ (the Acutus paper's value), ISA sea-level air
-    /// 1.225 kg/m³.
+    /// g = 9.81 m/s², fresh water 1000 kg/m³ (the Acutus paper's value).
     fn default() -> Self {
         Self {
             gravity_m_s2: 9.81,
             water_density_kg_m3: 1000.0,
-            air_density_kg_m3: 1.225,
         }
     }
 }
