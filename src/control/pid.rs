@@ -264,8 +264,9 @@ impl Pid {
     /// ẋ_f = u_D = N·(Kd·e − x_f)
     /// ```
     /// with v the unclamped output ([`Pid::unsaturated_output`]). Units: output units per
-    /// second. A solver step may carry I slightly past a limit within a step; the runner
-    /// may call [`Pid::clamp_state`] after each step.
+    /// second. A solver step may carry I past a limit by at most one step's Ki·e·h: the
+    /// blocking above stops it from integrating further outward, and it integrates back inward
+    /// as soon as Ki·e changes sign.
     #[inline]
     pub fn state_derivative(&self, e: f64, s: &PidState) -> PidState {
         let i_dot = self.gains.ki * e;
@@ -279,13 +280,6 @@ impl Pid {
             integral,
             filter: self.derivative_term(e, s),
         }
-    }
-
-    /// Clamps the integral into the integral limits (after a solver step).
-    #[inline]
-    pub fn clamp_state(&self, s: &mut PidState) {
-        let (ilo, ihi) = self.gains.integral_limits;
-        s.integral = s.integral.clamp(ilo, ihi);
     }
 
     /// One tick of the discrete-time controller with period `dt_s` (s); returns the clamped
@@ -510,12 +504,12 @@ mod tests {
         assert_eq!(pid.state_derivative(-1.0, &at_hi).integral, -1.0);
         pid.update_discrete(-1.0, &mut s, 0.01);
         assert_relative_eq!(s.integral, 0.24, epsilon = 1e-15); // one step of 0.01
-        let mut over = PidState {
-            integral: 3.0,
+        // Past the limit (a solver step's overshoot) it still does not push outward.
+        let over = PidState {
+            integral: 0.26,
             filter: 0.0,
         };
-        pid.clamp_state(&mut over);
-        assert_eq!(over.integral, 0.25);
+        assert_eq!(pid.state_derivative(1.0, &over).integral, 0.0);
     }
 
     /// First-order plant τ ẏ = −y + sat(u) with the actuator limited to [−1, 1]; a PI asked for
