@@ -95,7 +95,11 @@ mod tests {
     fn columns_are_as_wide_as_their_longest_entry() {
         let long = "data/vehicles/a-vehicle-with-a-name-much-longer-than-usual/vehicle.toml";
         let rows = vec![
-            (PathBuf::from("data/vehicles/a/vehicle.toml"), "a".into(), "first".into()),
+            (
+                PathBuf::from("data/vehicles/a/vehicle.toml"),
+                "a".into(),
+                "first".into(),
+            ),
             (PathBuf::from(long), "vehicle-b".into(), "second".into()),
         ];
         let mut out = Vec::new();
@@ -104,7 +108,7 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         // The names and descriptions start in the same column on every line.
         let col = |l: &str, w: &str| l.find(w).unwrap();
-        assert_eq!(col(lines[0], " a "), col(lines[1], " vehicle-b ") , "{text}");
+        assert_eq!(col(lines[0], " a "), col(lines[1], " vehicle-b "), "{text}");
         assert_eq!(col(lines[0], "first"), col(lines[1], "second"), "{text}");
         assert_eq!(lines[1], format!("  {long} vehicle-b second"));
     }

@@ -64,7 +64,9 @@ pub enum Command {
     Plot(PlotArgs),
     /// Reproduce every figure of the paper (Fig. 6-10) on both vehicle configurations, with the
     /// figures, the CSVs and a Markdown report beside the paper's numbers (report.md).
-    #[command(after_help = "Examples:\n  acutus reproduce -o out/reproduce\n  acutus reproduce --quiet")]
+    #[command(
+        after_help = "Examples:\n  acutus reproduce -o out/reproduce\n  acutus reproduce --quiet"
+    )]
     Reproduce(ReproduceArgs),
     /// List the shipped vehicles and scenarios (from ./data, else the crate's data directory).
     #[command(after_help = "Example:\n  acutus list")]

@@ -376,7 +376,9 @@ mod tests {
         let e = src(&text).parse::<T>().unwrap_err().to_string();
         assert_eq!(
             e,
-            format!("v.toml:3: s.points must be an array of at most {MAX_ARRAY_ITEMS} items, got {n} items")
+            format!(
+                "v.toml:3: s.points must be an array of at most {MAX_ARRAY_ITEMS} items, got {n} items"
+            )
         );
         let text = format!("[s]\npoints = [{}]\n", "[0, 1],".repeat(MAX_ARRAY_ITEMS));
         assert!(src(&text).parse::<T>().is_ok());
@@ -399,7 +401,9 @@ mod tests {
         std::fs::write(&big, vec![b'#'; MAX_TOML_BYTES as usize]).unwrap();
         assert!(Source::load(&big).is_ok());
         // A device that never ends is cut at the limit.
-        let e = Source::load(Path::new("/dev/zero")).unwrap_err().to_string();
+        let e = Source::load(Path::new("/dev/zero"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("got more than 4194304 bytes"), "{e}");
     }
 

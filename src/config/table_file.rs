@@ -168,7 +168,10 @@ pub fn read_table(
                 Ok(v) if v.is_finite() => Ok(v),
                 _ => Err(err(
                     line,
-                    format!("column {name}: expected a finite number, got {:?}", cut(raw)),
+                    format!(
+                        "column {name}: expected a finite number, got {:?}",
+                        cut(raw)
+                    ),
                 )),
             }
         };
@@ -305,7 +308,10 @@ mod tests {
         let e = load_table(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
             .unwrap_err()
             .to_string();
-        assert!(e.contains(":4: header must name columns alpha_deg and cl"), "{e}");
+        assert!(
+            e.contains(":4: header must name columns alpha_deg and cl"),
+            "{e}"
+        );
         let f = write("# a table\nalpha_deg,cl\n0,0\n# stall\n\n10,x\n");
         let e = load_table(f.path(), &[DEG], &["cl"], Extrapolation::Clamp)
             .unwrap_err()

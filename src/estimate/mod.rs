@@ -80,7 +80,7 @@ pub(crate) use error::Line;
 pub use error::{EstimateError, FitProblem};
 pub use fit::{DampingFit, FitModel, FitOptions, RSquared, Sign, TermFit};
 pub(crate) use table::content_lines;
-pub use table::{Axis, CFD_HEADER, MAX_TABLE_BYTES, CfdRow, CfdTable, FORCE_LETTERS};
+pub use table::{Axis, CFD_HEADER, CfdRow, CfdTable, FORCE_LETTERS, MAX_TABLE_BYTES};
 
 use std::path::Path;
 

@@ -292,7 +292,10 @@ fn too_large(path: &Path, size: Option<u64>) -> EstimateError {
         line: None,
         message: format!(
             "must be at most {MAX_TABLE_BYTES} bytes (16 MiB), the limit of a CSV table, got {}",
-            size.map_or_else(|| format!("more than {MAX_TABLE_BYTES} bytes"), |s| format!("{s} bytes"))
+            size.map_or_else(
+                || format!("more than {MAX_TABLE_BYTES} bytes"),
+                |s| format!("{s} bytes")
+            )
         ),
     }
 }

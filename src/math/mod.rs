@@ -1,6 +1,7 @@
 //! Kinematics and lookup tables: the skew-symmetric matrix S(a), unit-quaternion attitude and its ZYX Euler
 //! angles, the rotation matrix R_nb, the kinematic Jacobian J(η), the smallest signed angle, and the 1-D [`Table`]s that hold
-//! coefficient, thrust and torque curves. The bottom layer: it uses nothing else of the crate
+//! coefficient, thrust and torque curves, and how numbers and echoed input appear in the crate's
+//! messages ([`Number`], [`cut`]). The bottom layer: it uses nothing else of the crate
 //! (reading tables from files is the config layer's).
 //!
 //! Conventions (Fossen 2021, ch. 2): the world frame {n} is NED, the body frame {b} is FRD, and
@@ -17,10 +18,10 @@ pub(crate) use angle::atan2_first_quadrant_pair;
 
 pub use rotation::{Attitude, EulerZyx, j_euler, j_quaternion, quaternion_rate, ssa, t_euler};
 pub(crate) use rotation::{down_in_body, quaternion_derivative, rotation_from_wxyz};
-pub use text::{ECHO_CHARS, Number, cut};
 pub use table::{
     ColumnPair, Cursor, Extrapolation, NeighbourFault, Table, TableError, TableProblem,
 };
+pub use text::{ECHO_CHARS, Number, cut};
 
 use nalgebra::{Matrix3, Vector3};
 

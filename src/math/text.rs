@@ -96,6 +96,9 @@ mod tests {
         assert!(c.chars().count() < ECHO_CHARS + 40, "{c}");
         assert!(c.ends_with(" more characters)"), "{c}");
         // Multi-byte characters are cut on a character boundary.
-        assert_eq!(cut(&"é".repeat(81)), format!("{}... (1 more characters)", "é".repeat(80)));
+        assert_eq!(
+            cut(&"é".repeat(81)),
+            format!("{}... (1 more characters)", "é".repeat(80))
+        );
     }
 }

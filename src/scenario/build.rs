@@ -39,12 +39,7 @@ pub(super) fn from_source(
     if let Some(dt) = overrides.dt_s
         && !(dt.is_finite() && dt > 0.0)
     {
-        return Err(dt_invalid(
-            src,
-            true,
-            "a finite number of seconds > 0",
-            dt,
-        ));
+        return Err(dt_invalid(src, true, "a finite number of seconds > 0", dt));
     }
     from_config(&cfg, src, overrides, vehicle)
 }

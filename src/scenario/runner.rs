@@ -467,7 +467,10 @@ mod tests {
             e.contains("from t = 0.29 s to t = 0.30 s (rk4, dt = 0.01 s)"),
             "{e}"
         );
-        assert!(e.contains("x=1.000000e300 y=0.000000e0 z=0.000000e0 m"), "{e}");
+        assert!(
+            e.contains("x=1.000000e300 y=0.000000e0 z=0.000000e0 m"),
+            "{e}"
+        );
         assert!(e.contains("u=-4.940656e-324"), "{e}");
         assert!(e.len() < 450, "{} characters: {e}", e.len());
         assert!(

@@ -297,7 +297,10 @@ fn check_prints_the_transition_settings() {
         .lines()
         .find(|l| l.starts_with("  transition: "))
         .unwrap_or_else(|| panic!("no transition line in:\n{text}"));
-    assert!(line.contains("arms extend in 2.5 s and retract in 2 s"), "{line}");
+    assert!(
+        line.contains("arms extend in 2.5 s and retract in 2 s"),
+        "{line}"
+    );
     assert!(line.contains("medium rule switch"), "{line}");
 }
 
@@ -403,7 +406,9 @@ fn diverging_run_is_exit_1_and_keeps_only_the_diverged_series() {
     let err = stderr(&out);
     assert!(err.contains("diverged"), "{err}");
     assert!(
-        err.contains(&format!("t = {last_t:.2} s to t = {t_fail:.2} s (rk4, dt = 0.01 s)")),
+        err.contains(&format!(
+            "t = {last_t:.2} s to t = {t_fail:.2} s (rk4, dt = 0.01 s)"
+        )),
         "expected the times {last_t} and {t_fail} s in: {err}"
     );
     assert!(
@@ -568,7 +573,10 @@ fn a_bad_dt_from_the_command_line_is_blamed_on_dt_not_the_file() {
     // Each bound of the step: above the duration (20 s), above the autopilot's period (4 ms).
     for (dt, constraint) in [
         ("30", "--dt must be <= duration_s (20 s), got 30"),
-        ("0.005", "--dt must be <= the autopilot's period 1/250 Hz = 0.004 s, got 0.005"),
+        (
+            "0.005",
+            "--dt must be <= the autopilot's period 1/250 Hz = 0.004 s, got 0.005",
+        ),
     ] {
         let out = acutus([
             "run",
@@ -580,11 +588,17 @@ fn a_bad_dt_from_the_command_line_is_blamed_on_dt_not_the_file() {
         ]);
         assert_eq!(code(&out), 2, "{}", stderr(&out));
         let err = stderr(&out);
-        assert!(err.contains(&format!("command line: {constraint}")), "{err}");
+        assert!(
+            err.contains(&format!("command line: {constraint}")),
+            "{err}"
+        );
         assert!(!err.contains("hover.toml"), "blamed on the file: {err}");
     }
     // The same step written in the file is the file's, with its line.
-    let out = acutus(["check", "tests/data/bad/s-hover-dt-above-autopilot-period.toml"]);
+    let out = acutus([
+        "check",
+        "tests/data/bad/s-hover-dt-above-autopilot-period.toml",
+    ]);
     assert!(stderr(&out).contains("s-hover-dt-above-autopilot-period.toml:"));
 }
 
@@ -678,7 +692,11 @@ fn every_command_that_reports_progress_takes_quiet() {
     for cmd in ["run", "plot", "reproduce"] {
         let out = acutus([cmd, "--help"]);
         assert_eq!(code(&out), 0);
-        assert!(stdout(&out).contains("-q, --quiet"), "{cmd}: {}", stdout(&out));
+        assert!(
+            stdout(&out).contains("-q, --quiet"),
+            "{cmd}: {}",
+            stdout(&out)
+        );
     }
     // Accepted, not a usage error: the run fails on its data directory instead.
     let tmp = tempfile::tempdir().unwrap();
