@@ -3,7 +3,7 @@
 //! ([`TableError`], math) and a CFD table's fit ([`EstimateError`], estimate).
 
 use crate::estimate::{EstimateError, Line};
-use crate::math::TableError;
+use crate::math::{TableError, cut};
 use std::path::{Path, PathBuf};
 
 /// A problem with an input file. Every variant names the file; validation errors also name the
@@ -20,6 +20,25 @@ pub enum ConfigError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// The file is larger than an input file may be ([`MAX_TOML_BYTES`](super::MAX_TOML_BYTES)
+    /// for a vehicle or scenario file, [`MAX_TABLE_BYTES`](super::MAX_TABLE_BYTES) for a CSV
+    /// table): rejected before it is read into memory.
+    #[error(
+        "{}: must be at most {limit} bytes ({} MiB), the limit of {what}, got {}",
+        path.display(),
+        limit >> 20,
+        size.map_or_else(|| format!("more than {limit} bytes"), |s| format!("{s} bytes"))
+    )]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// What kind of input file it is, for the message ("a TOML input file").
+        what: &'static str,
+        /// The limit, bytes.
+        limit: u64,
+        /// The file's size, bytes, when the file system knows it (not for a pipe or a device).
+        size: Option<u64>,
+    },
     /// The file is not valid TOML or does not match the expected structure (unknown key, wrong
     /// type, missing key). The message is the TOML parser's, with its line and column.
     #[error("{}: {message}", path.display())]
@@ -29,8 +48,9 @@ pub enum ConfigError {
         /// The parser's message, including line, column and the offending text.
         message: String,
     },
-    /// A value parsed but breaks a constraint.
-    #[error("{}{}: {key} must be {constraint}, got {value}", path.display(), Line(*line))]
+    /// A value parsed but breaks a constraint. The value is shown as [`cut`] shows echoed input
+    /// (at most 80 characters, long numbers in exponent form).
+    #[error("{}{}: {key} must be {constraint}, got {}", path.display(), Line(*line), cut(value))]
     Invalid {
         /// The file.
         path: PathBuf,
@@ -68,6 +88,7 @@ impl ConfigError {
     pub fn path(&self) -> &Path {
         match self {
             ConfigError::Io { path, .. }
+            | ConfigError::TooLarge { path, .. }
             | ConfigError::Parse { path, .. }
             | ConfigError::Invalid { path, .. }
             | ConfigError::Table { path, .. } => path,

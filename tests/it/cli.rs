@@ -289,6 +289,22 @@ fn check_prints_the_aerial_part_and_what_hover_needs() {
 }
 
 #[test]
+fn check_prints_the_transition_settings() {
+    let out = acutus(["check", "data/vehicles/acutus/vehicle.toml"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = stdout(&out);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("  transition: "))
+        .unwrap_or_else(|| panic!("no transition line in:\n{text}"));
+    assert!(
+        line.contains("arms extend in 2.5 s and retract in 2 s"),
+        "{line}"
+    );
+    assert!(line.contains("medium rule switch"), "{line}");
+}
+
+#[test]
 fn every_shipped_toml_file_checks() {
     let mut files = Vec::new();
     for sub in ["data/scenarios", "data/vehicles"] {
@@ -390,8 +406,14 @@ fn diverging_run_is_exit_1_and_keeps_only_the_diverged_series() {
     let err = stderr(&out);
     assert!(err.contains("diverged"), "{err}");
     assert!(
-        err.contains(&format!("t = {last_t} s to t = {t_fail} s")),
+        err.contains(&format!(
+            "t = {last_t:.2} s to t = {t_fail:.2} s (rk4, dt = 0.01 s)"
+        )),
         "expected the times {last_t} and {t_fail} s in: {err}"
+    );
+    assert!(
+        err.contains("try a smaller step (--dt 0.005, or dt_s = 0.005 in the file)"),
+        "{err}"
     );
     assert_eq!(listing(&out_dir), ["dive.diverged.csv"].map(String::from));
     // Every finite sample was kept, up to the last one before the failed step.
@@ -543,4 +565,151 @@ fn list_of_a_directory_that_cannot_be_read_is_exit_2() {
         assert!(err.contains(dir) && err.contains("cannot read"), "{err}");
         assert!(stdout(&o).is_empty(), "{dir}: printed a listing");
     }
+}
+
+#[test]
+fn a_bad_dt_from_the_command_line_is_blamed_on_dt_not_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Each bound of the step: above the duration (20 s), above the autopilot's period (4 ms).
+    for (dt, constraint) in [
+        ("30", "--dt must be <= duration_s (20 s), got 30"),
+        (
+            "0.005",
+            "--dt must be <= the autopilot's period 1/250 Hz = 0.004 s, got 0.005",
+        ),
+    ] {
+        let out = acutus([
+            "run",
+            "data/scenarios/hover.toml",
+            "--dt",
+            dt,
+            "-o",
+            tmp.path().to_str().unwrap(),
+        ]);
+        assert_eq!(code(&out), 2, "{}", stderr(&out));
+        let err = stderr(&out);
+        assert!(
+            err.contains(&format!("command line: {constraint}")),
+            "{err}"
+        );
+        assert!(!err.contains("hover.toml"), "blamed on the file: {err}");
+    }
+    // The same step written in the file is the file's, with its line.
+    let out = acutus([
+        "check",
+        "tests/data/bad/s-hover-dt-above-autopilot-period.toml",
+    ]);
+    assert!(stderr(&out).contains("s-hover-dt-above-autopilot-period.toml:"));
+}
+
+#[test]
+fn oversized_inputs_are_exit_2_naming_the_file_the_limit_and_the_size() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out_dir = tmp.path().join("out");
+    let run = |scenario: &Path| {
+        acutus([
+            OsStr::new("run"),
+            scenario.as_os_str(),
+            OsStr::new("-o"),
+            out_dir.as_os_str(),
+        ])
+    };
+    // 1.2 million inline points: some 10 MB, beyond the 4 MiB of a TOML input file.
+    let cyl = cylinder_path();
+    let points = "[0.0, 0.0], ".repeat(1_200_000);
+    let big = write_scenario(
+        tmp.path(),
+        "big.toml",
+        cyl.to_str().unwrap(),
+        &format!("\n[extra]\nrudder = {{ points = [{points}] }}"),
+    );
+    let size = std::fs::metadata(&big).unwrap().len();
+    let out = run(&big);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!(
+            "big.toml: must be at most 4194304 bytes (4 MiB), the limit of a TOML input file, got {size} bytes"
+        )),
+        "{err}"
+    );
+    assert!(!err.contains("panicked") && !out_dir.exists(), "{err}");
+
+    // Within the size limit, an array of 150 000 points is beyond the 100 000 items of one array.
+    let p = tmp.path().join("long.toml");
+    let points = "[0.0, 0.0],".repeat(150_000);
+    std::fs::write(
+        &p,
+        format!(
+            "kind = \"schedule\"\nvehicle = '{}'\nduration_s = 1.0\n\n[schedule]\n\
+             surface_deg.rudder = {{ points = [{points}] }}\n",
+            cyl.display()
+        ),
+    )
+    .unwrap();
+    let out = run(&p);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains(
+            "long.toml:6: schedule.surface_deg.rudder.points must be an array of at most \
+             100000 items, got 150000 items"
+        ),
+        "{err}"
+    );
+
+    // A table beyond 16 MiB, named by the vehicle that uses it.
+    let veh = std::fs::read_to_string(root().join("tests/data/bad/v-table-wrong-header.toml"))
+        .unwrap()
+        .replace("tables/cl_cd_wrong_header.csv", "huge.csv");
+    std::fs::write(tmp.path().join("v.toml"), veh).unwrap();
+    let mut table = String::from("alpha_deg,cl,cd\n");
+    let mut k = 0u64;
+    while table.len() <= 16 << 20 {
+        table.push_str(&format!("{k},0.5,0.25\n"));
+        k += 1;
+    }
+    std::fs::write(tmp.path().join("huge.csv"), &table).unwrap();
+    let out = acutus([OsStr::new("check"), tmp.path().join("v.toml").as_os_str()]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!(
+            "huge.csv: must be at most 16777216 bytes (16 MiB), the limit of a CSV table, got {} bytes",
+            table.len()
+        )),
+        "{err}"
+    );
+
+    // A device that never ends is read up to the limit only.
+    let out = run(Path::new("/dev/zero"));
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert!(stderr(&out).contains("/dev/zero: must be at most 4194304 bytes"));
+}
+
+#[test]
+fn every_command_that_reports_progress_takes_quiet() {
+    for cmd in ["run", "plot", "animate", "reproduce"] {
+        let out = acutus([cmd, "--help"]);
+        assert_eq!(code(&out), 0);
+        assert!(
+            stdout(&out).contains("-q, --quiet"),
+            "{cmd}: {}",
+            stdout(&out)
+        );
+    }
+    // Accepted, not a usage error: the run fails on its data directory instead.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = acutus([
+        OsStr::new("reproduce"),
+        OsStr::new("--quiet"),
+        OsStr::new("--data"),
+        OsStr::new("/nonexistent-acutus-data"),
+        OsStr::new("-o"),
+        tmp.path().join("out").as_os_str(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(!err.contains("unexpected argument"), "{err}");
+    assert!(err.contains("/nonexistent-acutus-data"), "{err}");
 }
