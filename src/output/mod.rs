@@ -7,8 +7,8 @@
 //! - [`plot`]: the figures of a run directory, from `run` (the reader of `summary.json` and
 //!   the case CSVs), `figures` (what each scenario kind draws) and `render` (plotters).
 //!
-//! It depends on no other module of the crate; the scenario runner uses it to write, the CLI
-//! to plot.
+//! Of the other modules it uses only `config`'s file-name rule (`is_safe_name`, for the names
+//! a run directory holds); the scenario runner uses it to write, the CLI to plot.
 
 mod atomic;
 mod csv_recorder;

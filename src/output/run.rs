@@ -5,7 +5,10 @@
 //!
 //! An unreadable file is an [`OutputError::Io`]; a file that reads but does not hold what
 //! `acutus run` writes (not JSON or CSV, a missing key or column, a field that is not a
-//! number, no rows) is an [`OutputError::Run`] whose [`RunDataError`] says what is wrong.
+//! number, no rows) is an [`OutputError::Run`] whose [`RunDataError`] says what is wrong. The
+//! names it reads (`scenario`, `cases[].name`, `cases[].csv`) must be plain file names, by the
+//! rule `acutus run` writes with ([`is_safe_name`](crate::config::is_safe_name)), so that no
+//! figure is written and no CSV read outside the run directory.
 
 use super::OutputError;
 use super::schema::{self, ActuatorColumn};
@@ -53,6 +56,18 @@ pub enum RunDataError {
     /// A case CSV has a header but no row.
     #[error("no rows")]
     NoRows,
+    /// A name or file of `summary.json` that would leave the run directory: the scenario's
+    /// or a case's `name`, or a case's `csv`, that is not a plain file name
+    /// ([`is_safe_name`](crate::config::is_safe_name), the rule `acutus run` writes by).
+    #[error(
+        "{key} must be a file name inside the run directory (letters, digits, '_', '-' and '.', not starting with '.'), got {value:?}"
+    )]
+    UnsafeName {
+        /// The key's path (`cases[2].name`).
+        key: String,
+        /// The value read, cut to 80 characters.
+        value: String,
+    },
     /// `summary.json` names a kind that has no figures.
     #[error("kind {kind:?} has no figures")]
     UnknownKind {
@@ -122,7 +137,20 @@ impl RunData {
                     })
                 })
         };
-        let scenario = key_str(&summary, "scenario", "")?;
+        // Figures are named after the scenario and the cases, and the CSVs are read from DIR:
+        // none of them may lead out of it.
+        let file_name = |v: &Value, key: &str, at: &str| -> Result<String, OutputError> {
+            let name = key_str(v, key, at)?;
+            if crate::config::is_safe_name(&name) {
+                Ok(name)
+            } else {
+                Err(bad(RunDataError::UnsafeName {
+                    key: format!("{at}{key}"),
+                    value: name.chars().take(80).collect(),
+                }))
+            }
+        };
+        let scenario = file_name(&summary, "scenario", "")?;
         let kind = key_str(&summary, "kind", "")?;
         let cases = summary
             .get("cases")
@@ -139,8 +167,8 @@ impl RunData {
         let mut heads = Vec::with_capacity(cases.len());
         for (i, c) in cases.iter().enumerate() {
             let at = format!("cases[{i}].");
-            let name = key_str(c, "name", &at)?;
-            let csv = key_str(c, "csv", &at)?;
+            let name = file_name(c, "name", &at)?;
+            let csv = file_name(c, "csv", &at)?;
             heads.push((name, dir.join(csv), c));
         }
         let columns: Vec<CaseColumns> = heads

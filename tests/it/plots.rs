@@ -518,3 +518,81 @@ fn a_data_error_is_a_run_error_naming_the_file_and_the_column() {
         other => panic!("expected an unknown kind, got {other:?}"),
     }
 }
+
+/// Names everything under `dir`, recursively, relative to it.
+fn tree(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            out.push(p.strip_prefix(dir).unwrap().display().to_string());
+            if p.is_dir() {
+                todo.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn a_summary_whose_names_leave_the_run_directory_is_refused_and_nothing_is_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("a/b/run");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = format!(
+        "{}\n{}\n{}\n",
+        acutus::output::STATE_COLUMNS.join(","),
+        vec!["0.0"; 14].join(","),
+        vec!["1.0"; 14].join(",")
+    );
+    // A valid series inside the run and one outside it, so that only the names are at fault.
+    std::fs::write(dir.join("s.csv"), &csv).unwrap();
+    std::fs::write(tmp.path().join("a/outside.csv"), &csv).unwrap();
+    let outside = tmp.path().join("a/outside.csv");
+    let cases = [
+        (
+            "s",
+            "../../escaped",
+            "s.csv",
+            "cases[0].name",
+            "../../escaped",
+        ),
+        ("s", "sub/x", "s.csv", "cases[0].name", "sub/x"),
+        ("s", "/tmp/abs", "s.csv", "cases[0].name", "/tmp/abs"),
+        ("s", ".hidden", "s.csv", "cases[0].name", ".hidden"),
+        ("s", "s", "../outside.csv", "cases[0].csv", "../outside.csv"),
+        (
+            "s",
+            "s",
+            outside.to_str().unwrap(),
+            "cases[0].csv",
+            outside.to_str().unwrap(),
+        ),
+        ("../../up", "s", "s.csv", "scenario", "../../up"),
+    ];
+    for (scenario, name, csv, key, value) in cases {
+        let summary = serde_json::json!({
+            "scenario": scenario,
+            "kind": "schedule",
+            "cases": [{"name": name, "csv": csv}],
+        });
+        std::fs::write(dir.join("summary.json"), summary.to_string()).unwrap();
+        let before = tree(tmp.path());
+        let o = acutus([OsStr::new("plot"), dir.as_os_str()]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name} {csv}: stderr: {stderr}");
+        let summary_path = dir.join("summary.json");
+        assert!(
+            stderr.contains(&format!(
+                "{}: cannot read as a run summary",
+                summary_path.display()
+            )) && stderr.contains(&format!(
+                "{key} must be a file name inside the run directory"
+            )) && stderr.contains(&format!("got {value:?}")),
+            "stderr: {stderr}"
+        );
+        assert_eq!(tree(tmp.path()), before, "nothing is written");
+    }
+}
