@@ -3,7 +3,7 @@
 
 use super::CliError;
 use crate::estimate::{FitModel, FitOptions, fit_file};
-use crate::output::{OutputError, PendingFile};
+use crate::output::write_file;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -35,7 +35,9 @@ pub enum EstimateCommand {
 pub struct EstimateDampingArgs {
     /// CFD table (CSV).
     pub table: PathBuf,
-    /// Write the `[damping]` section to this file (replaced atomically).
+    /// Write the `[damping]` section to this file (replaced atomically; a symbolic link is
+    /// followed and kept; a directory, device or FIFO is refused). `-o -` writes only the
+    /// section to standard output and the report to standard error.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
     /// Fit only the diagonal terms X_u, Y_v, ..., N_r; cross-coupling terms are zero.
@@ -69,25 +71,25 @@ fn damping(a: EstimateDampingArgs, out: &mut dyn Write) -> Result<(), CliError> 
     };
     let fit = fit_file(&a.table, &options).map_err(crate::Error::from)?;
     let toml = fit.to_toml();
-    // Write the file before printing, so a closed stdout cannot lose it.
-    if let Some(path) = &a.output {
-        write_atomically(path, &toml).map_err(crate::Error::from)?;
-    }
-    out.write_all(fit.report().as_bytes())?;
-    match &a.output {
-        Some(path) => writeln!(out, "\nwrote {}", path.display())?,
-        None => write!(out, "\n{toml}")?,
+    match a.output.as_deref() {
+        Some(path) if path == Path::new("-") => {
+            // The section alone on stdout, so that it can be redirected or piped whole.
+            out.write_all(toml.as_bytes())?;
+            out.flush()?;
+            let _ = std::io::stderr().write_all(fit.report().as_bytes());
+        }
+        Some(path) => {
+            // Write the file before printing, so a closed stdout cannot lose it.
+            write_file(path, toml.as_bytes()).map_err(crate::Error::from)?;
+            out.write_all(fit.report().as_bytes())?;
+            writeln!(out, "\nwrote {}", path.display())?;
+        }
+        None => {
+            out.write_all(fit.report().as_bytes())?;
+            write!(out, "\n{toml}")?;
+        }
     }
     Ok(())
-}
-
-fn write_atomically(path: &Path, text: &str) -> Result<(), OutputError> {
-    let (pending, mut file) = PendingFile::create(path)?;
-    file.write_all(text.as_bytes())
-        .and_then(|_| file.sync_all())
-        .map_err(|e| OutputError::io(pending.temp_path(), "write", e))?;
-    drop(file);
-    pending.commit()
 }
 
 #[cfg(test)]

@@ -1,4 +1,6 @@
-//! A file that only appears under its final name when the writer says it is complete.
+//! A file that only appears under its final name when the writer says it is complete, and
+//! [`write_file`], which writes one such file at a user's path: through a symbolic link to its
+//! target, never over a device, a directory or a FIFO.
 
 use super::OutputError;
 use std::fs::File;
@@ -65,6 +67,100 @@ impl Drop for PendingFile {
         if !self.done {
             let _ = std::fs::remove_file(&self.temp);
         }
+    }
+}
+
+/// The most symbolic links [`write_file`] follows (Linux's own limit, `MAXSYMLINKS`).
+const MAX_LINKS: usize = 40;
+
+/// Writes `bytes` to the file `path` atomically ([`PendingFile`] beside it) and returns the
+/// path written: `path` itself, or, when `path` is a symbolic link (a chain of them), the
+/// file it points to, which is then replaced beside its target while the link stays. A path
+/// that names something other than a regular file (a directory, a device such as
+/// `/dev/stdout` or `/dev/null`, a FIFO, a socket) is refused with
+/// [`OutputError::NotRegularFile`] and nothing is written: renaming over it would replace the
+/// node with a file.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<PathBuf, OutputError> {
+    use std::io::Write;
+    let dest = regular_file_target(path)?;
+    let (pending, mut file) = PendingFile::create(&dest)?;
+    file.write_all(bytes)
+        .and_then(|_| file.sync_all())
+        .map_err(|e| OutputError::io(pending.temp_path(), "write", e))?;
+    drop(file);
+    pending.commit()?;
+    Ok(dest)
+}
+
+/// The regular file that writing to `path` means: `path` with its symbolic links followed
+/// (relative targets from the link's directory). A missing file is fine (it will be created);
+/// anything else that is not a regular file is [`OutputError::NotRegularFile`].
+fn regular_file_target(path: &Path) -> Result<PathBuf, OutputError> {
+    // What the path finally names, through every link (also the kernel's own links, such as
+    // /dev/stdout → /proc/self/fd/1 → a pipe or a terminal, which read_link cannot follow).
+    match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() => {
+            return Err(OutputError::NotRegularFile {
+                path: path.to_path_buf(),
+                what: file_kind(&m.file_type()),
+            });
+        }
+        Ok(_) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(OutputError::io(path, "inspect", e)),
+    }
+    let mut at = path.to_path_buf();
+    for _ in 0..=MAX_LINKS {
+        let meta = match std::fs::symlink_metadata(&at) {
+            Ok(m) => m,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(at),
+            Err(e) => return Err(OutputError::io(&at, "inspect", e)),
+        };
+        let kind = meta.file_type();
+        if kind.is_file() {
+            return Ok(at);
+        }
+        if !kind.is_symlink() {
+            return Err(OutputError::NotRegularFile {
+                path: path.to_path_buf(),
+                what: file_kind(&kind),
+            });
+        }
+        let link = std::fs::read_link(&at).map_err(|e| OutputError::io(&at, "read link", e))?;
+        at = match at.parent() {
+            Some(parent) => parent.join(link),
+            None => link,
+        };
+    }
+    Err(OutputError::io(
+        path,
+        "follow its links",
+        std::io::Error::other(format!("more than {MAX_LINKS} symbolic links")),
+    ))
+}
+
+/// What a file system node that is neither a regular file nor a link is, for messages.
+fn file_kind(kind: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_char_device() {
+            return "a character device";
+        }
+        if kind.is_block_device() {
+            return "a block device";
+        }
+        if kind.is_fifo() {
+            return "a FIFO";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+    }
+    if kind.is_dir() {
+        "a directory"
+    } else {
+        "a special file"
     }
 }
 

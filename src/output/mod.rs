@@ -18,7 +18,7 @@ mod render;
 mod run;
 pub mod schema;
 
-pub use atomic::PendingFile;
+pub use atomic::{PendingFile, write_file};
 pub use csv_recorder::CsvRecorder;
 pub use run::RunDataError;
 pub use schema::STATE_COLUMNS;
@@ -69,6 +69,18 @@ pub enum OutputError {
         dir: PathBuf,
         /// The name given.
         name: String,
+    },
+    /// An output file's path names something that is not a regular file (a directory, a
+    /// device, a FIFO): it is not replaced ([`write_file`]).
+    #[error(
+        "{}: cannot write the output there: it is {what}, not a regular file (`-o -` writes to standard output)",
+        path.display()
+    )]
+    NotRegularFile {
+        /// The path given.
+        path: PathBuf,
+        /// What it is ("a directory", "a character device", "a FIFO").
+        what: &'static str,
     },
     /// A row handed to the [`CsvRecorder`] does not fit its header.
     #[error("{}: cannot write a row of {numbers} numbers under {columns} columns", path.display())]

@@ -15,6 +15,7 @@ mod integrators;
 mod invariants;
 mod layers;
 mod no_panic;
+mod output_targets;
 mod plots;
 mod reproduction;
 mod transition;
