@@ -5,7 +5,7 @@
 use crate::Error;
 use crate::config::{Overrides, Source, VehicleConfig};
 use crate::math::Extrapolation;
-use crate::output::{OutputError, PendingFile, plot::plot_dir};
+use crate::output::{DirKind, OutputError, PendingFile, plot::plot_dir, replace_dir};
 use crate::scenario::{CaseResult, Scenario};
 use crate::vehicle::Vehicle;
 use serde_json::Value;
@@ -178,7 +178,7 @@ fn run_one(data: &Path, rel: &str, dir: &Path, published: bool) -> Result<Vec<Ca
         ..Overrides::default()
     };
     let sc = Scenario::load(&data.join("scenarios").join(rel), &overrides)?;
-    sc.run(dir)?;
+    sc.run_in(dir, &|_| {})?;
     plot_dir(dir)?;
     sc.simulate_all()
         .into_iter()
@@ -188,7 +188,22 @@ fn run_one(data: &Path, rel: &str, dir: &Path, published: bool) -> Result<Vec<Ca
 
 /// Runs everything into `out` (`out/icinco2019/<scenario>/`, `out/corrected/<scenario>/`, each
 /// with CSVs, summary.json and plots) and writes `out/report.md`. Returns the report's path.
+///
+/// The whole directory is written into a staging directory beside `out` and replaces it only
+/// when everything succeeded ([`replace_dir`], [`DirKind::Reproduce`]): a failure or a killed
+/// process leaves the previous `out` whole.
 pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
+    replace_dir(
+        out,
+        DirKind::Reproduce,
+        |staging| reproduce_into(data, staging),
+        Result::is_ok,
+    )?;
+    Ok(out.join("report.md"))
+}
+
+/// [`reproduce`] straight into `out`.
+fn reproduce_into(data: &Path, out: &Path) -> Result<PathBuf, Error> {
     std::fs::create_dir_all(out).map_err(|e| OutputError::io(out, "create directory", e))?;
     let mut results: Vec<FigureRuns> = Vec::new();
     for (fig, published, corrected) in RUNS {

@@ -12,7 +12,8 @@ pub use plot::PlotArgs;
 
 use crate::Error;
 use crate::config::Overrides;
-use crate::scenario::Scenario;
+use crate::output::{DirKind, replace_dir};
+use crate::scenario::{Scenario, keeps_directory};
 use clap::{Parser, Subcommand};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -89,7 +90,8 @@ fn scenario_overrides(vehicle: Option<PathBuf>, dt_s: Option<f64>) -> Overrides 
 /// Arguments of `acutus reproduce`.
 #[derive(Debug, clap::Args)]
 pub struct ReproduceArgs {
-    /// Output directory (default: out/reproduce).
+    /// Output directory (default: out/reproduce), replaced as a whole when everything
+    /// succeeded.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// The data directory with the vehicles and scenarios (default: ./data if present, else
@@ -110,7 +112,8 @@ pub struct ListArgs {
 pub struct RunArgs {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
-    /// Output directory (default: `out/<scenario name>`).
+    /// Output directory (default: `out/<scenario name>`), replaced as a whole when the run ends
+    /// (docs/output.md); one holding files a run does not write is refused.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Use this vehicle file instead of the one the scenario names.
@@ -231,9 +234,19 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         scenario.total_steps(),
         !a.quiet && std::io::stderr().is_terminal(),
     );
-    let summary = scenario.run_with_progress(&dir, &|n| bar.advance(n));
+    // The run, and its figures with --plot, are drawn into a staging directory and replace DIR
+    // as a whole (docs/output.md); a figure that fails leaves the run without plots/.
+    let run = replace_dir(
+        &dir,
+        DirKind::Run,
+        |staging| {
+            let summary = scenario.run_in(staging, &|n| bar.advance(n))?;
+            Ok((summary, a.plot.then(|| plot::draw(staging))))
+        },
+        keeps_directory,
+    );
     bar.finish();
-    let summary = summary?;
+    let (summary, figures) = run?;
     if !a.quiet {
         let cases = summary["cases"].as_array().map_or(0, |c| c.len());
         writeln!(
@@ -248,8 +261,8 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )?;
         writeln!(out, "wrote {}", dir.display())?;
     }
-    if a.plot {
-        let figures = plot::draw(&dir)?;
+    if let Some(figures) = figures {
+        let figures = figures?;
         if !a.quiet {
             plot::report(&dir, &figures, out)?;
         }

@@ -1,6 +1,7 @@
 //! `acutus plot DIR`: the figures of a finished run, drawn from its summary.json and CSVs.
 
 use super::CliError;
+use crate::output::DirLock;
 use crate::output::plot::{WrittenFigure, plot_dir};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -16,6 +17,13 @@ pub struct PlotArgs {
 }
 
 pub(super) fn plot(a: PlotArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    // Under the run directory's lock, so that no run swaps it while its figures are drawn (a
+    // missing DIR is left to plot_dir's message, and is not created).
+    let _lock = if a.dir.is_dir() {
+        Some(DirLock::acquire(&a.dir).map_err(|e| CliError::Acutus(e.into()))?)
+    } else {
+        None
+    };
     let figures = draw(&a.dir)?;
     if !a.quiet {
         report(&a.dir, &figures, out)?;

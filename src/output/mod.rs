@@ -15,11 +15,13 @@ mod csv_recorder;
 mod figures;
 pub mod plot;
 mod render;
+mod replace;
 mod run;
 pub mod schema;
 
 pub use atomic::{PendingFile, write_file};
 pub use csv_recorder::CsvRecorder;
+pub use replace::{DirKind, DirLock, Staging, replace_dir};
 pub use run::RunDataError;
 pub use schema::STATE_COLUMNS;
 
@@ -81,6 +83,27 @@ pub enum OutputError {
         path: PathBuf,
         /// What it is ("a directory", "a character device", "a FIFO").
         what: &'static str,
+    },
+    /// Another run holds the lock of the output directory ([`DirLock`]).
+    #[error(
+        "{}: another run is writing it (it holds {}); wait for it to end or choose another directory",
+        dir.display(),
+        lock.display()
+    )]
+    Busy {
+        /// The output directory.
+        dir: PathBuf,
+        /// Its lock file.
+        lock: PathBuf,
+    },
+    /// An output directory that a run will not replace, lest a user's file be lost with it
+    /// ([`replace_dir`]).
+    #[error("{}: will not replace it with a new run: {reason}", dir.display())]
+    Unreplaceable {
+        /// The output directory.
+        dir: PathBuf,
+        /// Why: what it holds or is.
+        reason: String,
     },
     /// A row handed to the [`CsvRecorder`] does not fit its header.
     #[error("{}: cannot write a row of {numbers} numbers under {columns} columns", path.display())]

@@ -39,7 +39,7 @@ pub use writer::{
 
 use crate::config::{ConfigError, Overrides, ScenarioKind, Source, VehicleFile};
 use crate::integrator::Method;
-use crate::output::OutputError;
+use crate::output::{DirKind, OutputError, replace_dir};
 use crate::vehicle::{State, Vehicle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -234,9 +234,15 @@ impl Scenario {
     }
 
     /// Runs every case (in parallel; results in input order), writing `DIR/<case>.csv` and
-    /// `DIR/summary.json`, each under a temporary name until complete. On divergence the
-    /// partial series is kept as `DIR/<case>.diverged.csv`, no summary is written, and the first
-    /// error in case order is returned.
+    /// `DIR/summary.json`. On divergence the partial series is kept as
+    /// `DIR/<case>.diverged.csv`, no summary is written, and the first error in case order is
+    /// returned.
+    ///
+    /// The run replaces `DIR` as a whole (docs/output.md, "Replacing a run directory"): it is
+    /// written into `.DIR.staging-PID` beside `DIR` under the lock `.DIR.lock`, and swapped in
+    /// when it completed or diverged; an I/O error or a killed process leaves `DIR` as it was.
+    /// Another run holding the lock is [`OutputError::Busy`]; a `DIR` holding files a run does
+    /// not write is [`OutputError::Unreplaceable`], and nothing is deleted.
     pub fn run(&self, out_dir: &Path) -> Result<Value, RunError> {
         self.run_with_progress(out_dir, &|_| {})
     }
@@ -253,6 +259,20 @@ impl Scenario {
         out_dir: &Path,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Value, RunError> {
+        replace_dir(
+            out_dir,
+            DirKind::Run,
+            |staging| self.run_in(staging, progress),
+            keeps_directory,
+        )
+    }
+
+    /// [`Scenario::run_with_progress`] straight into `dir` (created if missing), with no
+    /// staging, lock or swap: for a caller that stages the directory itself ([`replace_dir`],
+    /// to add the figures before the swap, or a directory inside a larger staged one). Files
+    /// of `dir` that the run does not write are left alone.
+    pub fn run_in(&self, dir: &Path, progress: &(dyn Fn(u64) + Sync)) -> Result<Value, RunError> {
+        let out_dir = dir;
         std::fs::create_dir_all(out_dir)
             .map_err(|e| OutputError::io(out_dir, "create directory", e))?;
         let results: Vec<Result<CaseResult, RunError>> = self
@@ -353,6 +373,13 @@ impl Scenario {
         );
         csv.finish(run)
     }
+}
+
+/// Whether a run's directory is swapped in after the run returned `result`: when it completed,
+/// and when a case diverged (its `<case>.diverged.csv` beside the other cases' CSVs, with no
+/// `summary.json`, is the run's documented result); not after an I/O error.
+pub fn keeps_directory<T>(result: &Result<T, RunError>) -> bool {
+    matches!(result, Ok(_) | Err(RunError::Sim(_)))
 }
 
 /// Steps between progress reports.

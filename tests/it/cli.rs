@@ -399,7 +399,7 @@ fn diverging_run_is_exit_1_and_keeps_only_the_diverged_series() {
 }
 
 #[test]
-fn failing_rerun_leaves_the_previous_result_intact() {
+fn failing_rerun_replaces_the_previous_result_whole_or_not_at_all() {
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("unstable.toml"), UNSTABLE_VEHICLE).unwrap();
     let cyl = cylinder_path();
@@ -422,10 +422,9 @@ fn failing_rerun_leaves_the_previous_result_intact() {
     let csv_before = std::fs::read(out_dir.join("reuse.csv")).unwrap();
     let summary_before = std::fs::read(out_dir.join("summary.json")).unwrap();
 
-    // The same case on an unstable vehicle: fails, and must not touch the good result.
-    let unstable = tmp.path().join("unstable.toml");
-    let out = run(&[OsStr::new("--vehicle"), unstable.as_os_str()]);
-    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    // A bad argument fails before anything is opened: the good result stays.
+    let out = run(&[OsStr::new("--dt=-1")]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
     assert_eq!(
         std::fs::read(out_dir.join("reuse.csv")).unwrap(),
         csv_before
@@ -434,17 +433,14 @@ fn failing_rerun_leaves_the_previous_result_intact() {
         std::fs::read(out_dir.join("summary.json")).unwrap(),
         summary_before
     );
-    assert!(out_dir.join("reuse.diverged.csv").is_file());
     assert_no_partial_files(&out_dir);
 
-    // A bad argument fails before anything is opened.
-    let out = run(&[OsStr::new("--dt=-1")]);
-    assert_eq!(code(&out), 2, "{}", stderr(&out));
-    assert_eq!(
-        std::fs::read(out_dir.join("reuse.csv")).unwrap(),
-        csv_before
-    );
-    assert_no_partial_files(&out_dir);
+    // The same case on an unstable vehicle diverges: the directory becomes that run, whole
+    // (its diverged series and no summary), with nothing of the previous one beside it.
+    let unstable = tmp.path().join("unstable.toml");
+    let out = run(&[OsStr::new("--vehicle"), unstable.as_os_str()]);
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    assert_eq!(listing(&out_dir), ["reuse.diverged.csv"].map(String::from));
 }
 
 #[test]

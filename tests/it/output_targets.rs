@@ -137,3 +137,266 @@ fn estimate_output_dash_writes_the_section_to_stdout_and_the_report_to_stderr() 
     assert!(stderr(&o).contains("X_u"), "{}", stderr(&o));
     assert!(!root().join("-").exists(), "no file named '-'");
 }
+
+/// Every file under `dir` with its bytes, by path relative to `dir`.
+fn snapshot(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                todo.push(p);
+            } else {
+                let rel = p.strip_prefix(dir).unwrap().display().to_string();
+                out.insert(rel, std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+/// Sorted names in `dir`.
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn turning_circle() -> PathBuf {
+    root().join("data/scenarios/turning-circle.toml")
+}
+
+/// `acutus run SCENARIO -o DIR -q` with `extra` arguments.
+fn run_into(scenario: &Path, dir: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        OsStr::new("run"),
+        scenario.as_os_str(),
+        OsStr::new("-o"),
+        dir.as_os_str(),
+        OsStr::new("-q"),
+    ];
+    args.extend(extra.iter().map(OsStr::new));
+    acutus(args)
+}
+
+/// The case names of `dir/summary.json` and the `.csv` files of `dir`, which a whole run
+/// makes equal.
+fn summary_cases_and_csvs(dir: &Path) -> (Vec<String>, Vec<String>) {
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let mut cases: Vec<String> = summary["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["csv"].as_str().unwrap().to_owned())
+        .collect();
+    cases.sort();
+    let csvs = names(dir)
+        .into_iter()
+        .filter(|n| n.ends_with(".csv"))
+        .collect();
+    (cases, csvs)
+}
+
+#[test]
+fn a_diverging_rerun_of_a_sweep_replaces_the_directory_as_a_whole() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("tc");
+    let o = run_into(&turning_circle(), &dir, &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let (cases, csvs) = summary_cases_and_csvs(&dir);
+    assert_eq!(cases.len(), 7);
+    assert_eq!(cases, csvs);
+
+    // The same sweep with a step so large that its cases diverge: the directory is that run
+    // alone (its diverged series, no summary), not its series beside the old summary and CSVs.
+    let o = run_into(&turning_circle(), &dir, &["--dt", "2.5"]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let diverged: Vec<String> = cases
+        .iter()
+        .map(|c| c.replace(".csv", ".diverged.csv"))
+        .collect();
+    let mut diverged = diverged;
+    diverged.sort();
+    assert_eq!(names(&dir), diverged, "the diverged run alone, no summary");
+    // Beside the directory: only its lock, no staging of the finished run.
+    assert_eq!(names(tmp.path()), [".tc.lock", "tc"].map(String::from));
+
+    // A successful run again: the summary and the CSVs agree.
+    let o = run_into(&turning_circle(), &dir, &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let (cases, csvs) = summary_cases_and_csvs(&dir);
+    assert_eq!(cases, csvs);
+}
+
+/// Spawns `acutus run` of the turning circles at a small step (seconds of work) into `dir`.
+fn spawn_slow_sweep(dir: &Path) -> std::process::Child {
+    std::process::Command::new(env!("CARGO_BIN_EXE_acutus"))
+        .args([
+            OsStr::new("run"),
+            turning_circle().as_os_str(),
+            OsStr::new("-o"),
+        ])
+        .arg(dir)
+        .args(["-q", "--dt", "0.001"])
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+#[test]
+fn a_sweep_killed_mid_run_leaves_the_previous_result_byte_identical() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("tc");
+    let o = run_into(&turning_circle(), &dir, &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let before = snapshot(&dir);
+
+    for signal in [libc::SIGKILL, libc::SIGTERM, libc::SIGINT] {
+        let mut child = spawn_slow_sweep(&dir);
+        let staging = tmp.path().join(format!(".tc.staging-{}", child.id()));
+        // Until the first case's CSV is complete in the staging directory.
+        let t0 = std::time::Instant::now();
+        loop {
+            let done = std::fs::read_dir(&staging).ok().is_some_and(|d| {
+                d.filter_map(Result::ok).any(|e| {
+                    let n = e.file_name().to_string_lossy().into_owned();
+                    n.ends_with(".csv") && !n.starts_with('.')
+                })
+            });
+            if done {
+                break;
+            }
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "the sweep ended before a CSV was seen"
+            );
+            assert!(
+                t0.elapsed().as_secs() < 60,
+                "no CSV in {}",
+                staging.display()
+            );
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        // SAFETY: kill(2) on the id of a child that has not been waited for.
+        assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
+        let status = child.wait().unwrap();
+        assert!(!status.success(), "{signal}: {status:?}");
+        assert_eq!(
+            snapshot(&dir),
+            before,
+            "signal {signal}: the previous result changed"
+        );
+        assert!(staging.is_dir(), "the dead run's staging directory is left");
+    }
+
+    // The next run removes what the dead ones left and replaces the result.
+    let o = run_into(&turning_circle(), &dir, &["--dt", "0.02"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(names(tmp.path()), [".tc.lock", "tc"].map(String::from));
+    let (cases, csvs) = summary_cases_and_csvs(&dir);
+    assert_eq!(cases, csvs);
+    assert_ne!(snapshot(&dir), before);
+}
+
+#[test]
+fn a_second_run_into_a_locked_directory_is_exit_2_and_changes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("tc");
+    let o = run_into(&turning_circle(), &dir, &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let before = snapshot(&dir);
+
+    // The lock a run holds, taken here by the same library function.
+    let lock = acutus::output::DirLock::acquire(&dir).unwrap();
+    let o = run_into(&turning_circle(), &dir, &[]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    let expected = format!("error: {}: another run is writing it", dir.display());
+    assert!(stderr(&o).contains(&expected), "{}", stderr(&o));
+    let o = acutus([OsStr::new("plot"), dir.as_os_str()]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains(&expected), "{}", stderr(&o));
+    assert_eq!(snapshot(&dir), before);
+    assert_eq!(names(tmp.path()), [".tc.lock", "tc"].map(String::from));
+
+    // And between two processes: a run started while a slow one writes.
+    drop(lock);
+    let mut slow = spawn_slow_sweep(&dir);
+    let staging = tmp.path().join(format!(".tc.staging-{}", slow.id()));
+    while !staging.exists() {
+        assert!(slow.try_wait().unwrap().is_none());
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let o = run_into(&turning_circle(), &dir, &[]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains(&expected), "{}", stderr(&o));
+    assert!(slow.wait().unwrap().success());
+    let (cases, csvs) = summary_cases_and_csvs(&dir);
+    assert_eq!(cases, csvs);
+}
+
+#[test]
+fn a_directory_that_is_not_a_previous_run_is_refused_and_kept() {
+    let tmp = tempfile::tempdir().unwrap();
+    let user = tmp.path().join("mine");
+    std::fs::create_dir_all(user.join("plots")).unwrap();
+    std::fs::write(user.join("old.csv"), "a,b\n").unwrap();
+    std::fs::write(user.join("notes.txt"), "keep me\n").unwrap();
+    let before = snapshot(&user);
+    let o = run_into(&turning_circle(), &user, &[]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!(
+            "error: {}: will not replace it with a new run: it holds \"notes.txt\", which is not a file `acutus run` writes",
+            user.display()
+        )),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(snapshot(&user), before);
+
+    // A user's file among a previous run's figures is refused as well, by its path.
+    std::fs::remove_file(user.join("notes.txt")).unwrap();
+    std::fs::write(user.join("plots/draft.pdf"), "x").unwrap();
+    let o = run_into(&turning_circle(), &user, &[]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("\"plots/draft.pdf\""), "{}", stderr(&o));
+    let o = acutus([OsStr::new("plot"), user.as_os_str()]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(user.join("plots/draft.pdf").is_file());
+
+    // A file where the directory should be.
+    let file = tmp.path().join("file");
+    std::fs::write(&file, "x").unwrap();
+    let o = run_into(&turning_circle(), &file, &[]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("it is a file, not a directory"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(&file).unwrap(), b"x");
+
+    // A link to a previous run: the run it names is replaced, the link stays.
+    let run = tmp.path().join("run");
+    let o = run_into(&turning_circle(), &run, &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let link = tmp.path().join("link");
+    std::os::unix::fs::symlink("run", &link).unwrap();
+    let o = run_into(&turning_circle(), &link, &["--dt", "0.02"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let (cases, csvs) = summary_cases_and_csvs(&run);
+    assert_eq!((cases.len(), cases), (7, csvs));
+}

@@ -593,6 +593,11 @@ fn a_summary_whose_names_leave_the_run_directory_is_refused_and_nothing_is_writt
             )) && stderr.contains(&format!("got {value:?}")),
             "stderr: {stderr}"
         );
-        assert_eq!(tree(tmp.path()), before, "nothing is written");
+        // Only the lock of `acutus plot` beside the directory (docs/output.md).
+        let after: Vec<String> = tree(tmp.path())
+            .into_iter()
+            .filter(|n| n != "a/b/.run.lock")
+            .collect();
+        assert_eq!(after, before, "nothing is written");
     }
 }
