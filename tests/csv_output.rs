@@ -159,10 +159,11 @@ fn shipped_runs_are_written_as_the_csv_crate_writes_them() {
         "data/scenarios/hover.toml",
     ] {
         let sc = Scenario::load(&root.join(rel), &Overrides::default()).unwrap();
-        let dir = tempfile::tempdir().unwrap();
-        sc.run(dir.path()).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        sc.run(&dir).unwrap();
         for case in sc.cases() {
-            let path = dir.path().join(format!("{}.csv", case.name()));
+            let path = dir.join(format!("{}.csv", case.name()));
             let bytes = std::fs::read(&path).unwrap();
             let (names, rows) = read_back(&path);
             assert!(rows.len() > 100, "{rel}: {} rows", rows.len());

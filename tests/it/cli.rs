@@ -86,17 +86,18 @@ linear_si = [0.0, 0.0, -1.0e5, 0.0, 0.0, 0.0]
 
 #[test]
 fn run_shipped_scenario_writes_csv_and_summary() {
-    let tmp = tempfile::tempdir().unwrap();
+    let parent = tempfile::tempdir().unwrap();
+    let out_dir = parent.path().join("out");
     let out = acutus([
         OsStr::new("run"),
         OsStr::new("data/scenarios/buoyant-ascent.toml"),
         OsStr::new("-o"),
-        tmp.path().as_os_str(),
+        out_dir.as_path().as_os_str(),
     ]);
     assert_eq!(code(&out), 0, "stderr: {}", stderr(&out));
     assert!(stdout(&out).contains("buoyant-ascent"), "{}", stdout(&out));
 
-    let csv_path = tmp.path().join("buoyant-ascent.csv");
+    let csv_path = out_dir.as_path().join("buoyant-ascent.csv");
     let mut rdr = csv::Reader::from_path(&csv_path).unwrap();
     let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
     assert!(header.len() >= 14);
@@ -121,9 +122,10 @@ fn run_shipped_scenario_writes_csv_and_summary() {
     assert!((last[9] + 0.1312).abs() < 1e-4, "w = {}", last[9]);
     assert!(last[3] < 20.0 - 55.0 * 0.1312);
 
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("summary.json")).unwrap())
-            .unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.as_path().join("summary.json")).unwrap(),
+    )
+    .unwrap();
     assert_eq!(summary["scenario"], "buoyant-ascent");
     assert_eq!(summary["kind"], "schedule");
     assert!(
@@ -149,9 +151,9 @@ fn run_shipped_scenario_writes_csv_and_summary() {
         last[3]
     );
 
-    assert_no_partial_files(tmp.path());
+    assert_no_partial_files(out_dir.as_path());
     assert_eq!(
-        listing(tmp.path()),
+        listing(out_dir.as_path()),
         ["buoyant-ascent.csv", "summary.json"].map(String::from)
     );
 }

@@ -17,9 +17,32 @@ fn assert_ok(o: &Output) {
     );
 }
 
+/// A run directory inside a temporary directory, which also holds its lock file.
+struct RunDir {
+    _tmp: tempfile::TempDir,
+    path: PathBuf,
+}
+
+impl RunDir {
+    fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// An empty run directory in a fresh temporary directory.
+fn run_dir() -> RunDir {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = RunDir {
+        path: tmp.path().join("run"),
+        _tmp: tmp,
+    };
+    std::fs::create_dir(dir.path()).unwrap();
+    dir
+}
+
 /// Runs `scenario` into a fresh temporary directory with `--plot`.
-fn run_with_plot(scenario: &str) -> (tempfile::TempDir, Output) {
-    let dir = tempfile::tempdir().unwrap();
+fn run_with_plot(scenario: &str) -> (RunDir, Output) {
+    let dir = run_dir();
     let o = acutus([
         OsStr::new("run"),
         OsStr::new(scenario),
@@ -289,7 +312,7 @@ fn a_transition_plot_draws_the_altitude_reference_as_the_csv_holds_it() {
 fn a_transition_csv_without_the_reference_column_gets_the_final_levels() {
     // A transition CSV written before altitude_ref_m existed still plots: each flight phase's
     // final reference, from the summary, as one level.
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     assert_ok(&acutus([
         OsStr::new("run"),
         OsStr::new("data/scenarios/air-to-water.toml"),
@@ -354,7 +377,7 @@ fn hover_run_with_plot_writes_altitude_attitude_and_rotors() {
 
 #[test]
 fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     let o = acutus([
         OsStr::new("run"),
         OsStr::new("data/scenarios/icinco2019/turning-circle.toml"),
@@ -414,7 +437,7 @@ fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
 
 #[test]
 fn plot_without_summary_exits_2_naming_the_path() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     let o = acutus([OsStr::new("plot"), dir.path().as_os_str()]);
     assert_eq!(o.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -428,7 +451,7 @@ fn plot_without_summary_exits_2_naming_the_path() {
 
 #[test]
 fn plot_names_a_csv_that_lacks_a_column() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     std::fs::write(
         dir.path().join("summary.json"),
         r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
@@ -446,7 +469,7 @@ fn plot_names_a_csv_that_lacks_a_column() {
 
 #[test]
 fn plot_names_a_csv_whose_row_has_the_wrong_length() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     std::fs::write(
         dir.path().join("summary.json"),
         r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
@@ -474,7 +497,7 @@ fn plot_names_a_csv_whose_row_has_the_wrong_length() {
 #[test]
 fn a_data_error_is_a_run_error_naming_the_file_and_the_column() {
     use acutus::output::{OutputError, RunDataError, plot::plot_dir, schema};
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     std::fs::write(
         dir.path().join("summary.json"),
         r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
@@ -579,7 +602,14 @@ fn a_summary_whose_names_leave_the_run_directory_is_refused_and_nothing_is_writt
             "cases": [{"name": name, "csv": csv}],
         });
         std::fs::write(dir.join("summary.json"), summary.to_string()).unwrap();
-        let before = tree(tmp.path());
+        // Only the lock of `acutus plot` beside the directory (docs/output.md) is left out.
+        let without_lock = || -> Vec<String> {
+            tree(tmp.path())
+                .into_iter()
+                .filter(|n| n != "a/b/.run.lock")
+                .collect()
+        };
+        let before = without_lock();
         let o = acutus([OsStr::new("plot"), dir.as_os_str()]);
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{name} {csv}: stderr: {stderr}");
@@ -593,11 +623,6 @@ fn a_summary_whose_names_leave_the_run_directory_is_refused_and_nothing_is_writt
             )) && stderr.contains(&format!("got {value:?}")),
             "stderr: {stderr}"
         );
-        // Only the lock of `acutus plot` beside the directory (docs/output.md).
-        let after: Vec<String> = tree(tmp.path())
-            .into_iter()
-            .filter(|n| n != "a/b/.run.lock")
-            .collect();
-        assert_eq!(after, before, "nothing is written");
+        assert_eq!(without_lock(), before, "nothing is written");
     }
 }

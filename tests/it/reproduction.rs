@@ -142,16 +142,17 @@ fn corrections_one_at_a_time() {
 
 #[test]
 fn reproduce_writes_the_report_and_the_figures() {
-    let dir = tempfile::tempdir().unwrap();
+    let parent = tempfile::tempdir().unwrap();
+    let out_dir = parent.path().join("reproduce");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_acutus"))
         .args(["reproduce", "-o"])
-        .arg(dir.path())
+        .arg(out_dir.as_path())
         .arg("--data")
         .arg(data(""))
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let report = std::fs::read_to_string(out_dir.as_path().join("report.md")).unwrap();
     for needle in [
         "Fig. 6",
         "Fig. 8",
@@ -169,7 +170,9 @@ fn reproduce_writes_the_report_and_the_figures() {
         "corrected/water-to-air/plots",
         "corrected/turning-circle/plots",
     ] {
-        let n = std::fs::read_dir(dir.path().join(fig)).unwrap().count();
+        let n = std::fs::read_dir(out_dir.as_path().join(fig))
+            .unwrap()
+            .count();
         assert!(n >= 2, "{fig}: {n} files");
     }
 }

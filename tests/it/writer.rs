@@ -193,8 +193,10 @@ fn a_shipped_schedule_written_through_the_public_types_is_what_the_runner_writes
         &Overrides::default(),
     )
     .unwrap();
-    let by_runner = tempfile::tempdir().unwrap();
-    scenario.run(by_runner.path()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    // A directory inside the temporary one, which also receives the run's lock file.
+    let by_runner = tmp.path().join("run");
+    scenario.run(&by_runner).unwrap();
 
     let by_hand = tempfile::tempdir().unwrap();
     let settings = scenario.settings();
@@ -222,7 +224,7 @@ fn a_shipped_schedule_written_through_the_public_types_is_what_the_runner_writes
     summary.write(by_hand.path()).unwrap();
 
     for file in ["buoyant-ascent.csv", "summary.json"] {
-        let a = std::fs::read(by_runner.path().join(file)).unwrap();
+        let a = std::fs::read(by_runner.join(file)).unwrap();
         let b = std::fs::read(by_hand.path().join(file)).unwrap();
         assert!(a == b, "{file} differs");
     }
