@@ -8,7 +8,7 @@
 use crate::Error;
 use crate::config::{Overrides, Source, VehicleConfig};
 use crate::math::Extrapolation;
-use crate::output::{OutputError, PendingFile, plot::plot_dir};
+use crate::output::{DirKind, Outcome, OutputError, PendingFile, plot::plot_dir, replace_dir};
 use crate::scenario::{CaseResult, Scenario};
 use crate::vehicle::Vehicle;
 use serde_json::Value;
@@ -241,7 +241,7 @@ fn run_one(data: &Path, rel: &str, out: &Path, sub: &Path, published: bool) -> R
         ..Overrides::default()
     };
     let sc = Scenario::load(&data.join("scenarios").join(rel), &overrides)?;
-    sc.run(dir)?;
+    sc.run_in(dir, &|_| {})?;
     let figures = plot_dir(dir)?
         .into_iter()
         .filter_map(|f| Some(sub.join("plots").join(f.png.file_name()?)))
@@ -256,7 +256,25 @@ fn run_one(data: &Path, rel: &str, out: &Path, sub: &Path, published: bool) -> R
 
 /// Runs everything into `out` (`out/icinco2019/<scenario>/`, `out/corrected/<scenario>/`, each
 /// with CSVs, summary.json and plots) and writes `out/report.md`. Returns the report's path.
+///
+/// The whole directory is written into a staging directory beside `out` and replaces it only
+/// when everything succeeded ([`replace_dir`], [`DirKind::Reproduce`]): a failure or a killed
+/// process leaves the previous `out` whole.
 pub fn reproduce(data: &Path, out: &Path) -> Result<PathBuf, Error> {
+    replace_dir(
+        out,
+        DirKind::Reproduce,
+        |staging| reproduce_into(data, staging),
+        |r| match r {
+            Ok(_) => Outcome::Replace,
+            Err(_) => Outcome::Discard,
+        },
+    )?;
+    Ok(out.join("report.md"))
+}
+
+/// [`reproduce`] straight into `out`.
+fn reproduce_into(data: &Path, out: &Path) -> Result<PathBuf, Error> {
     std::fs::create_dir_all(out).map_err(|e| OutputError::io(out, "create directory", e))?;
     let mut results: Vec<FigureRuns> = Vec::new();
     for (fig, published, corrected) in RUNS {

@@ -14,7 +14,8 @@ pub use plot::PlotArgs;
 
 use crate::Error;
 use crate::config::Overrides;
-use crate::scenario::Scenario;
+use crate::output::{DirKind, replace_dir};
+use crate::scenario::{RunError, Scenario, run_outcome};
 use clap::{Parser, Subcommand};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -102,7 +103,8 @@ fn scenario_overrides(vehicle: Option<PathBuf>, dt_s: Option<f64>) -> Overrides 
 /// Arguments of `acutus reproduce`.
 #[derive(Debug, clap::Args)]
 pub struct ReproduceArgs {
-    /// Output directory (default: out/reproduce).
+    /// Output directory (default: out/reproduce), replaced as a whole when everything
+    /// succeeded.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// The data directory with the vehicles and scenarios (default: ./data if present, else
@@ -126,7 +128,8 @@ pub struct ListArgs {
 pub struct RunArgs {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
-    /// Output directory (default: `out/<scenario name>`).
+    /// Output directory (default: `out/<scenario name>`), replaced as a whole when the run ends
+    /// (docs/output.md); one holding files a run does not write is refused.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Use this vehicle file instead of the one the scenario names.
@@ -184,18 +187,25 @@ where
     match run(cli, &mut out) {
         Ok(()) => 0,
         Err(CliError::BrokenPipe) => 0,
-        Err(CliError::Acutus(e)) => {
-            let mut msg = format!("error: {e}");
-            let mut src = std::error::Error::source(&e);
-            while let Some(s) = src {
-                msg.push_str(&format!("\n  caused by: {s}"));
-                src = s.source();
-            }
-            // A closed or full stderr must not turn the exit code into a panic's 101.
-            let _ = writeln!(std::io::stderr(), "{msg}");
-            e.exit_code()
-        }
+        Err(CliError::Acutus(e)) => report_error(&e, None),
+        Err(CliError::Noted { error, note }) => report_error(&error, Some(&note)),
     }
+}
+
+/// Prints `error: E`, its causes and the note to stderr; returns E's exit code.
+fn report_error(e: &Error, note: Option<&str>) -> u8 {
+    let mut msg = format!("error: {e}");
+    let mut src = std::error::Error::source(e);
+    while let Some(s) = src {
+        msg.push_str(&format!("\n  caused by: {s}"));
+        src = s.source();
+    }
+    if let Some(note) = note {
+        msg.push_str(&format!("\n  note: {note}"));
+    }
+    // A closed or full stderr must not turn the exit code into a panic's 101.
+    let _ = writeln!(std::io::stderr(), "{msg}");
+    e.exit_code()
 }
 
 /// Errors at the CLI level: the library's, or stdout closed by the reader (not an error).
@@ -203,6 +213,13 @@ where
 pub enum CliError {
     /// A library error.
     Acutus(Error),
+    /// A library error, and a note on what was kept.
+    Noted {
+        /// The error.
+        error: Error,
+        /// Printed after it, as `note: ...`.
+        note: String,
+    },
     /// stdout was closed (for example piped into `head`).
     BrokenPipe,
 }
@@ -272,9 +289,38 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         scenario.total_steps(),
         !a.quiet && std::io::stderr().is_terminal(),
     );
-    let summary = scenario.run_with_progress(&dir, &|n| bar.advance(n));
+    // The run, and its figures with --plot, are drawn into a staging directory and replace DIR
+    // as a whole (docs/output.md); a figure that fails leaves the run without plots/.
+    let run = replace_dir(
+        &dir,
+        DirKind::Run,
+        |staging| {
+            let summary = scenario.run_in(staging, &|n| bar.advance(n))?;
+            Ok((summary, a.plot.then(|| plot::draw(staging, &window))))
+        },
+        run_outcome,
+    );
     bar.finish();
-    let summary = summary?;
+    let (summary, figures) = match run {
+        Ok(r) => r,
+        Err(e @ RunError::Sim(_)) => {
+            let failed = dir.join(crate::output::FAILED_DIR);
+            let note = if failed.is_dir() {
+                format!(
+                    "the previous result in {} is kept; this run's files are in {}",
+                    dir.display(),
+                    failed.display()
+                )
+            } else {
+                format!("this run's files are in {}", dir.display())
+            };
+            return Err(CliError::Noted {
+                error: e.into(),
+                note,
+            });
+        }
+        Err(e) => return Err(e.into()),
+    };
     if !a.quiet {
         let cases = summary["cases"].as_array().map_or(0, |c| c.len());
         writeln!(
@@ -289,8 +335,8 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )?;
         writeln!(out, "wrote {}", dir.display())?;
     }
-    if a.plot {
-        let figures = plot::draw(&dir, &window)?;
+    if let Some(figures) = figures {
+        let figures = figures?;
         if !a.quiet {
             plot::report(&dir, &figures, out)?;
         }

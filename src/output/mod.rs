@@ -8,8 +8,9 @@
 //! - [`plot`]: the figures of a run directory, from `run` (the reader of `summary.json` and
 //!   the case CSVs), `figures` (what each scenario kind draws) and `render` (plotters).
 //!
-//! It depends on no module of the crate above `config` (the animation reads the vehicle file
-//! for its outline); the scenario runner uses it to write, the CLI to plot and animate.
+//! Of the modules above it, it uses only `config`: the file-name rule (`is_safe_name`, for the
+//! names a run directory holds) and the vehicle file (the animation reads it for its outline).
+//! The scenario runner uses it to write, the CLI to plot and animate.
 
 pub mod animate;
 mod atomic;
@@ -17,11 +18,13 @@ mod csv_recorder;
 mod figures;
 pub mod plot;
 mod render;
+mod replace;
 mod run;
 pub mod schema;
 
-pub use atomic::PendingFile;
+pub use atomic::{PendingFile, write_file};
 pub use csv_recorder::CsvRecorder;
+pub use replace::{DirKind, DirLock, FAILED_DIR, Outcome, Staging, replace_dir};
 pub use run::RunDataError;
 pub use schema::STATE_COLUMNS;
 
@@ -102,6 +105,39 @@ pub enum OutputError {
         case: String,
         /// The run's case names, comma-separated.
         cases: String,
+    },
+    /// An output file's path names something that is not a regular file (a directory, a
+    /// device, a FIFO): it is not replaced ([`write_file`]).
+    #[error(
+        "{}: cannot write the output there: it is {what}, not a regular file (`-o -` writes to standard output)",
+        path.display()
+    )]
+    NotRegularFile {
+        /// The path given.
+        path: PathBuf,
+        /// What it is ("a directory", "a character device", "a FIFO").
+        what: &'static str,
+    },
+    /// Another run holds the lock of the output directory ([`DirLock`]).
+    #[error(
+        "{}: another run is writing it (it holds {}); wait for it to end or choose another directory",
+        dir.display(),
+        lock.display()
+    )]
+    Busy {
+        /// The output directory.
+        dir: PathBuf,
+        /// Its lock file.
+        lock: PathBuf,
+    },
+    /// An output directory that a run will not replace, lest a user's file be lost with it
+    /// ([`replace_dir`]).
+    #[error("{}: will not replace it with a new run: {reason}", dir.display())]
+    Unreplaceable {
+        /// The output directory.
+        dir: PathBuf,
+        /// Why: what it holds or is.
+        reason: String,
     },
     /// A row handed to the [`CsvRecorder`] does not fit its header.
     #[error("{}: cannot write a row of {numbers} numbers under {columns} columns", path.display())]

@@ -41,7 +41,7 @@ pub use writer::{
 
 use crate::config::{ConfigError, Overrides, ScenarioKind, Source, VehicleFile};
 use crate::integrator::Method;
-use crate::output::OutputError;
+use crate::output::{DirKind, Outcome, OutputError, replace_dir};
 use crate::vehicle::{State, Vehicle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -236,9 +236,15 @@ impl Scenario {
     }
 
     /// Runs every case (in parallel; results in input order), writing `DIR/<case>.csv` and
-    /// `DIR/summary.json`, each under a temporary name until complete. On divergence the
-    /// partial series is kept as `DIR/<case>.diverged.csv`, no summary is written, and the first
-    /// error in case order is returned.
+    /// `DIR/summary.json`. On divergence the partial series is kept as
+    /// `DIR/<case>.diverged.csv`, no summary is written, and the first error in case order is
+    /// returned.
+    ///
+    /// The run replaces `DIR` as a whole (docs/output.md, "Replacing a run directory"): it is
+    /// written into `.DIR.staging-PID` beside `DIR` under the lock `.DIR.lock`, and swapped in
+    /// when it completed or diverged; an I/O error or a killed process leaves `DIR` as it was.
+    /// Another run holding the lock is [`OutputError::Busy`]; a `DIR` holding files a run does
+    /// not write is [`OutputError::Unreplaceable`], and nothing is deleted.
     pub fn run(&self, out_dir: &Path) -> Result<Value, RunError> {
         self.run_with_progress(out_dir, &|_| {})
     }
@@ -255,6 +261,20 @@ impl Scenario {
         out_dir: &Path,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Value, RunError> {
+        replace_dir(
+            out_dir,
+            DirKind::Run,
+            |staging| self.run_in(staging, progress),
+            run_outcome,
+        )
+    }
+
+    /// [`Scenario::run_with_progress`] straight into `dir` (created if missing), with no
+    /// staging, lock or swap: for a caller that stages the directory itself ([`replace_dir`],
+    /// to add the figures before the swap, or a directory inside a larger staged one). Files
+    /// of `dir` that the run does not write are left alone.
+    pub fn run_in(&self, dir: &Path, progress: &(dyn Fn(u64) + Sync)) -> Result<Value, RunError> {
+        let out_dir = dir;
         std::fs::create_dir_all(out_dir)
             .map_err(|e| OutputError::io(out_dir, "create directory", e))?;
         let results: Vec<Result<CaseResult, RunError>> = self
@@ -354,6 +374,19 @@ impl Scenario {
             &mut (&mut csv, track),
         );
         csv.finish(run)
+    }
+}
+
+/// What becomes of a run's staged directory after the run returned `result`
+/// ([`Outcome`]): a completed run replaces the previous one; a run in which a case diverged
+/// (its `<case>.diverged.csv` beside the other cases' CSVs, with no `summary.json`) is kept as
+/// `DIR/failed/` beside the previous result, or as `DIR` when there was none; after an I/O
+/// error it is removed.
+pub fn run_outcome<T>(result: &Result<T, RunError>) -> Outcome {
+    match result {
+        Ok(_) => Outcome::Replace,
+        Err(RunError::Sim(_)) => Outcome::KeepFailed,
+        Err(_) => Outcome::Discard,
     }
 }
 

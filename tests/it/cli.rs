@@ -86,17 +86,18 @@ linear_si = [0.0, 0.0, -1.0e5, 0.0, 0.0, 0.0]
 
 #[test]
 fn run_shipped_scenario_writes_csv_and_summary() {
-    let tmp = tempfile::tempdir().unwrap();
+    let parent = tempfile::tempdir().unwrap();
+    let out_dir = parent.path().join("out");
     let out = acutus([
         OsStr::new("run"),
         OsStr::new("data/scenarios/buoyant-ascent.toml"),
         OsStr::new("-o"),
-        tmp.path().as_os_str(),
+        out_dir.as_path().as_os_str(),
     ]);
     assert_eq!(code(&out), 0, "stderr: {}", stderr(&out));
     assert!(stdout(&out).contains("buoyant-ascent"), "{}", stdout(&out));
 
-    let csv_path = tmp.path().join("buoyant-ascent.csv");
+    let csv_path = out_dir.as_path().join("buoyant-ascent.csv");
     let mut rdr = csv::Reader::from_path(&csv_path).unwrap();
     let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
     assert!(header.len() >= 14);
@@ -121,9 +122,10 @@ fn run_shipped_scenario_writes_csv_and_summary() {
     assert!((last[9] + 0.1312).abs() < 1e-4, "w = {}", last[9]);
     assert!(last[3] < 20.0 - 55.0 * 0.1312);
 
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("summary.json")).unwrap())
-            .unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.as_path().join("summary.json")).unwrap(),
+    )
+    .unwrap();
     assert_eq!(summary["scenario"], "buoyant-ascent");
     assert_eq!(summary["kind"], "schedule");
     assert!(
@@ -149,9 +151,9 @@ fn run_shipped_scenario_writes_csv_and_summary() {
         last[3]
     );
 
-    assert_no_partial_files(tmp.path());
+    assert_no_partial_files(out_dir.as_path());
     assert_eq!(
-        listing(tmp.path()),
+        listing(out_dir.as_path()),
         ["buoyant-ascent.csv", "summary.json"].map(String::from)
     );
 }
@@ -421,7 +423,7 @@ fn diverging_run_is_exit_1_and_keeps_only_the_diverged_series() {
 }
 
 #[test]
-fn failing_rerun_leaves_the_previous_result_intact() {
+fn failing_rerun_leaves_the_previous_result_whole() {
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("unstable.toml"), UNSTABLE_VEHICLE).unwrap();
     let cyl = cylinder_path();
@@ -444,7 +446,21 @@ fn failing_rerun_leaves_the_previous_result_intact() {
     let csv_before = std::fs::read(out_dir.join("reuse.csv")).unwrap();
     let summary_before = std::fs::read(out_dir.join("summary.json")).unwrap();
 
-    // The same case on an unstable vehicle: fails, and must not touch the good result.
+    // A bad argument fails before anything is opened: the good result stays.
+    let out = run(&[OsStr::new("--dt=-1")]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert_eq!(
+        std::fs::read(out_dir.join("reuse.csv")).unwrap(),
+        csv_before
+    );
+    assert_eq!(
+        std::fs::read(out_dir.join("summary.json")).unwrap(),
+        summary_before
+    );
+    assert_no_partial_files(&out_dir);
+
+    // The same case on an unstable vehicle diverges: the previous result stays as it was, and
+    // the failed run, whole (its diverged series and no summary), is out/failed/ beside it.
     let unstable = tmp.path().join("unstable.toml");
     let out = run(&[OsStr::new("--vehicle"), unstable.as_os_str()]);
     assert_eq!(code(&out), 1, "{}", stderr(&out));
@@ -456,17 +472,10 @@ fn failing_rerun_leaves_the_previous_result_intact() {
         std::fs::read(out_dir.join("summary.json")).unwrap(),
         summary_before
     );
-    assert!(out_dir.join("reuse.diverged.csv").is_file());
-    assert_no_partial_files(&out_dir);
-
-    // A bad argument fails before anything is opened.
-    let out = run(&[OsStr::new("--dt=-1")]);
-    assert_eq!(code(&out), 2, "{}", stderr(&out));
     assert_eq!(
-        std::fs::read(out_dir.join("reuse.csv")).unwrap(),
-        csv_before
+        listing(&out_dir.join("failed")),
+        ["reuse.diverged.csv"].map(String::from)
     );
-    assert_no_partial_files(&out_dir);
 }
 
 #[test]

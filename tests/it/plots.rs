@@ -18,9 +18,32 @@ fn assert_ok(o: &Output) {
     );
 }
 
+/// A run directory inside a temporary directory, which also holds its lock file.
+struct RunDir {
+    _tmp: tempfile::TempDir,
+    path: PathBuf,
+}
+
+impl RunDir {
+    fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// An empty run directory in a fresh temporary directory.
+fn run_dir() -> RunDir {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = RunDir {
+        path: tmp.path().join("run"),
+        _tmp: tmp,
+    };
+    std::fs::create_dir(dir.path()).unwrap();
+    dir
+}
+
 /// Runs `scenario` into a fresh temporary directory with `--plot`.
-fn run_with_plot(scenario: &str) -> (tempfile::TempDir, Output) {
-    let dir = tempfile::tempdir().unwrap();
+fn run_with_plot(scenario: &str) -> (RunDir, Output) {
+    let dir = run_dir();
     let o = acutus([
         OsStr::new("run"),
         OsStr::new(scenario),
@@ -305,7 +328,7 @@ fn a_transition_plot_draws_the_altitude_reference_as_the_csv_holds_it() {
 fn a_transition_csv_without_the_reference_column_gets_the_final_levels() {
     // A transition CSV written before altitude_ref_m existed still plots: each flight phase's
     // final reference, from the summary, as one level.
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     assert_ok(&acutus([
         OsStr::new("run"),
         OsStr::new("data/scenarios/air-to-water.toml"),
@@ -370,7 +393,7 @@ fn hover_run_with_plot_writes_altitude_attitude_and_rotors() {
 
 #[test]
 fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     let o = acutus([
         OsStr::new("run"),
         OsStr::new("data/scenarios/icinco2019/turning-circle.toml"),
@@ -439,7 +462,7 @@ fn plot_of_a_turning_circle_run_skips_cases_without_a_steady_diameter() {
 
 #[test]
 fn plot_without_summary_exits_2_naming_the_path() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     let o = acutus([OsStr::new("plot"), dir.path().as_os_str()]);
     assert_eq!(o.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -453,7 +476,7 @@ fn plot_without_summary_exits_2_naming_the_path() {
 
 #[test]
 fn plot_names_a_csv_that_lacks_a_column() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     std::fs::write(
         dir.path().join("summary.json"),
         r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
@@ -471,7 +494,7 @@ fn plot_names_a_csv_that_lacks_a_column() {
 
 #[test]
 fn plot_names_a_csv_whose_row_has_the_wrong_length() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     std::fs::write(
         dir.path().join("summary.json"),
         r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
@@ -499,7 +522,7 @@ fn plot_names_a_csv_whose_row_has_the_wrong_length() {
 #[test]
 fn a_data_error_is_a_run_error_naming_the_file_and_the_column() {
     use acutus::output::{OutputError, RunDataError, plot::plot_dir, schema};
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     std::fs::write(
         dir.path().join("summary.json"),
         r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
@@ -724,4 +747,88 @@ fn run_plot_of_a_rudder_at_1e308_deg_ends() {
     );
     assert_ok(&o);
     assert!(out.join("plots/zz-heading.svg").is_file());
+}
+/// Names everything under `dir`, recursively, relative to it.
+fn tree(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            out.push(p.strip_prefix(dir).unwrap().display().to_string());
+            if p.is_dir() {
+                todo.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn a_summary_whose_names_leave_the_run_directory_is_refused_and_nothing_is_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("a/b/run");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = format!(
+        "{}\n{}\n{}\n",
+        acutus::output::STATE_COLUMNS.join(","),
+        vec!["0.0"; 14].join(","),
+        vec!["1.0"; 14].join(",")
+    );
+    // A valid series inside the run and one outside it, so that only the names are at fault.
+    std::fs::write(dir.join("s.csv"), &csv).unwrap();
+    std::fs::write(tmp.path().join("a/outside.csv"), &csv).unwrap();
+    let outside = tmp.path().join("a/outside.csv");
+    let cases = [
+        (
+            "s",
+            "../../escaped",
+            "s.csv",
+            "cases[0].name",
+            "../../escaped",
+        ),
+        ("s", "sub/x", "s.csv", "cases[0].name", "sub/x"),
+        ("s", "/tmp/abs", "s.csv", "cases[0].name", "/tmp/abs"),
+        ("s", ".hidden", "s.csv", "cases[0].name", ".hidden"),
+        ("s", "s", "../outside.csv", "cases[0].csv", "../outside.csv"),
+        (
+            "s",
+            "s",
+            outside.to_str().unwrap(),
+            "cases[0].csv",
+            outside.to_str().unwrap(),
+        ),
+        ("../../up", "s", "s.csv", "scenario", "../../up"),
+    ];
+    for (scenario, name, csv, key, value) in cases {
+        let summary = serde_json::json!({
+            "scenario": scenario,
+            "kind": "schedule",
+            "cases": [{"name": name, "csv": csv}],
+        });
+        std::fs::write(dir.join("summary.json"), summary.to_string()).unwrap();
+        // Only the lock of `acutus plot` beside the directory (docs/output.md) is left out.
+        let without_lock = || -> Vec<String> {
+            tree(tmp.path())
+                .into_iter()
+                .filter(|n| n != "a/b/.run.lock")
+                .collect()
+        };
+        let before = without_lock();
+        let o = acutus([OsStr::new("plot"), dir.as_os_str()]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name} {csv}: stderr: {stderr}");
+        let summary_path = dir.join("summary.json");
+        assert!(
+            stderr.contains(&format!(
+                "{}: cannot read as a run summary",
+                summary_path.display()
+            )) && stderr.contains(&format!(
+                "{key} must be a file name inside the run directory"
+            )) && stderr.contains(&format!("got {value:?}")),
+            "stderr: {stderr}"
+        );
+        assert_eq!(without_lock(), before, "nothing is written");
+    }
 }
