@@ -216,7 +216,7 @@ pub enum CliError {
     /// A library error, and a note on what was kept.
     Noted {
         /// The error.
-        error: Error,
+        error: Box<Error>,
         /// Printed after it, as `note: ...`.
         note: String,
     },
@@ -315,7 +315,7 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 format!("this run's files are in {}", dir.display())
             };
             return Err(CliError::Noted {
-                error: e.into(),
+                error: Box::new(e.into()),
                 note,
             });
         }
