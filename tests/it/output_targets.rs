@@ -256,6 +256,21 @@ fn a_diverging_rerun_of_a_sweep_keeps_the_previous_result_whole_beside_it() {
     assert_eq!(names(&fresh), diverged);
 }
 
+/// A temporary directory holding `tc/`, a completed run of the turning circles, and that run's
+/// files.
+fn previous_sweep() -> (
+    tempfile::TempDir,
+    PathBuf,
+    std::collections::BTreeMap<String, Vec<u8>>,
+) {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("tc");
+    let o = run_into(&turning_circle(), &dir, &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let before = snapshot(&dir);
+    (tmp, dir, before)
+}
+
 /// Spawns `acutus run` of the turning circles at a small step (seconds of work) into `dir`.
 fn spawn_slow_sweep(dir: &Path) -> std::process::Child {
     std::process::Command::new(env!("CARGO_BIN_EXE_acutus"))
@@ -275,11 +290,7 @@ fn spawn_slow_sweep(dir: &Path) -> std::process::Child {
 
 #[test]
 fn a_sweep_killed_mid_run_leaves_the_previous_result_byte_identical() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("tc");
-    let o = run_into(&turning_circle(), &dir, &[]);
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
-    let before = snapshot(&dir);
+    let (tmp, dir, before) = previous_sweep();
 
     for signal in [libc::SIGKILL, libc::SIGTERM, libc::SIGINT] {
         let mut child = spawn_slow_sweep(&dir);
@@ -330,11 +341,7 @@ fn a_sweep_killed_mid_run_leaves_the_previous_result_byte_identical() {
 
 #[test]
 fn a_second_run_into_a_locked_directory_is_exit_2_and_changes_nothing() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("tc");
-    let o = run_into(&turning_circle(), &dir, &[]);
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
-    let before = snapshot(&dir);
+    let (tmp, dir, before) = previous_sweep();
 
     // The lock a run holds, taken here by the same library function.
     let lock = acutus::output::DirLock::acquire(&dir).unwrap();

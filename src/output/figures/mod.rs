@@ -100,6 +100,21 @@ fn track_figure(stem: String, title: String, series: Vec<Series>) -> Figure {
     }
 }
 
+/// A panel over time of one measured series: `values` (one per time of `t`), labelled
+/// `label`, on the y axis `y_desc`.
+fn measured_panel(t: &[f64], y_desc: &str, label: &str, colour: Colour, values: &[f64]) -> Panel {
+    Panel::new(
+        TIME,
+        y_desc,
+        vec![Series::measured(
+            label,
+            colour,
+            samples::time_series(t, |i| values[i]),
+        )],
+    )
+    .over(t)
+}
+
 /// The path seen from the side, −z vs north x with both axes to the same scale, under the
 /// vertical axis title `y_desc`.
 fn xz_path_panel(case: &CaseData, y_desc: &str, colour_index: usize) -> Panel {

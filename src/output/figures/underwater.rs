@@ -7,7 +7,7 @@
 use super::samples::{degrees, path, path_indices, time_series, unwrapped_degrees};
 use super::{
     Body, DEPTH, EAST, Figure, NORTH, Panel, Series, TIME, Track3d, colour, depth_path_figure,
-    panel_figure, surface_lines, track_figure,
+    measured_panel, panel_figure, surface_lines, track_figure,
 };
 use crate::output::run::{CaseData, RunData};
 use crate::output::schema;
@@ -205,41 +205,17 @@ pub(super) fn pitch(case: &CaseData, out: &mut Vec<Figure>) {
     let y = c.col(schema::Y_M);
     let heading = unwrapped_degrees(c.col(schema::PSI_RAD));
     let mut panels = vec![
-        Panel::new(
-            TIME,
-            EAST,
-            vec![Series::measured(
-                "east y",
-                colour(0),
-                time_series(t, |i| y[i]),
-            )],
-        )
-        .over(t),
-        Panel::new(
-            TIME,
-            "heading ψ (deg)",
-            vec![Series::measured(
-                "heading ψ",
-                colour(1),
-                time_series(t, |i| heading[i]),
-            )],
-        )
-        .over(t),
+        measured_panel(t, EAST, "east y", colour(0), y),
+        measured_panel(t, "heading ψ (deg)", "heading ψ", colour(1), &heading),
     ];
     if let Some(phi) = c.get(schema::PHI_RAD) {
-        let roll = degrees(phi);
-        panels.push(
-            Panel::new(
-                TIME,
-                "roll φ (deg)",
-                vec![Series::measured(
-                    "roll φ",
-                    colour(3),
-                    time_series(t, |i| roll[i]),
-                )],
-            )
-            .over(t),
-        );
+        panels.push(measured_panel(
+            t,
+            "roll φ (deg)",
+            "roll φ",
+            colour(3),
+            &degrees(phi),
+        ));
     }
     out.push(panel_figure(
         format!("{}-drift", case.name),
