@@ -1,7 +1,9 @@
 //! Replacing a whole output directory at once. A run is written into a staging directory beside
 //! its target, `.NAME.staging-PID`, and swapped in only when it has ended; a lock file beside
 //! the target, `.NAME.lock`, keeps a second run out meanwhile. So `DIR` always holds one run
-//! entire: the previous one, or the new one, never a mix, whatever kills the process.
+//! entire: the previous one, or the new one, never a mix, whatever kills the process. A run
+//! that failed in a way its files document (a divergence) does not replace a previous one: it
+//! goes to `DIR/failed/` beside it ([`Outcome::KeepFailed`]).
 //!
 //! The swap is one `renameat2(RENAME_EXCHANGE)` on Linux (the target and the staging directory
 //! trade names in one atomic step, then the old run is removed under the staging name). Where
@@ -108,7 +110,7 @@ impl Staging {
         let (parent, name) = split(target, shown)?;
         clean_leftovers(parent, name, target)?;
         if let Some(entry) = foreign_entry(target, kind)? {
-            let entry: String = entry.chars().take(80).collect();
+            let entry = crate::math::cut(&entry);
             return Err(OutputError::Unreplaceable {
                 dir: shown.to_path_buf(),
                 reason: format!(

@@ -173,7 +173,7 @@ impl RunIndex {
             } else {
                 Err(bad(RunDataError::UnsafeName {
                     key: format!("{at}{key}"),
-                    value: name.chars().take(80).collect(),
+                    value: crate::math::cut(&name),
                 }))
             }
         };
