@@ -29,7 +29,9 @@ fn simulate(sc: &Scenario) -> u64 {
 fn whole_scenario(c: &mut Criterion) {
     let sc = fixtures::turning_circle_sweep();
     let every_step = sc.clone().with_decimation(1).expect("a valid decimation");
-    let dir = tempfile::tempdir().expect("temporary directory");
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    // A directory inside the temporary one, so its lock file (`.run.lock`) stays inside too.
+    let dir = tmp.path().join("run");
     let mut g = c.benchmark_group("scenario");
     // One iteration is 210 000 steps (0.1-0.3 s): ten samples give a median.
     g.sample_size(10);
@@ -37,17 +39,13 @@ fn whole_scenario(c: &mut Criterion) {
         b.iter(|| simulate(black_box(&sc)))
     });
     g.bench_function("turning_circle_7x300s/run_csv", |b| {
-        b.iter(|| sc.run(dir.path()).expect("the shipped scenario runs"))
+        b.iter(|| sc.run(&dir).expect("the shipped scenario runs"))
     });
     g.bench_function("turning_circle_7x300s/simulate_decimation_1", |b| {
         b.iter(|| simulate(black_box(&every_step)))
     });
     g.bench_function("turning_circle_7x300s/run_csv_decimation_1", |b| {
-        b.iter(|| {
-            every_step
-                .run(dir.path())
-                .expect("the shipped scenario runs")
-        })
+        b.iter(|| every_step.run(&dir).expect("the shipped scenario runs"))
     });
     g.finish();
 }

@@ -175,9 +175,11 @@ fn a_vehicle_floating_at_the_surface_ends_cleanly() {
 #[test]
 fn shipped_transitions_write_zeta_phase_arms_and_setpoint_columns() {
     let sc = Scenario::load(&data("scenarios/water-to-air.toml"), &Overrides::default()).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    sc.run(dir.path()).unwrap();
-    let text = std::fs::read_to_string(dir.path().join("water-to-air.csv")).unwrap();
+    // A directory inside the temporary one: its lock file stays inside too.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    sc.run(&dir).unwrap();
+    let text = std::fs::read_to_string(dir.join("water-to-air.csv")).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |n: &str| {
@@ -228,9 +230,11 @@ fn blend_transitions_float_at_the_surface_and_finish() {
         &Overrides::default(),
     )
     .unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    sc.run(dir.path()).unwrap();
-    let text = std::fs::read_to_string(dir.path().join("water-to-air-blend.csv")).unwrap();
+    // A directory inside the temporary one: its lock file stays inside too.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    sc.run(&dir).unwrap();
+    let text = std::fs::read_to_string(dir.join("water-to-air-blend.csv")).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
