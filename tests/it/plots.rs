@@ -590,7 +590,7 @@ fn acutus_within(args: &[&OsStr], limit: std::time::Duration) -> Output {
 #[test]
 fn plot_of_columns_spanning_the_whole_f64_range_ends() {
     use acutus::output::schema;
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     std::fs::write(
         dir.path().join("summary.json"),
         r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
@@ -622,7 +622,7 @@ fn plot_of_columns_spanning_the_whole_f64_range_ends() {
 
 #[test]
 fn plot_from_to_draws_the_window_and_refuses_a_bad_one() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_dir();
     let d = dir.path().as_os_str();
     let o = acutus([
         OsStr::new("run"),
