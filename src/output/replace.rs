@@ -475,6 +475,44 @@ mod tests {
     }
 
     #[test]
+    fn a_failed_run_goes_beside_a_previous_one_and_replaces_a_missing_or_empty_target() {
+        let tmp = tempfile::tempdir().unwrap();
+        for (name, previous) in [
+            ("missing", None),
+            ("empty", Some(false)),
+            ("run", Some(true)),
+        ] {
+            let target = tmp.path().join(name);
+            if let Some(full) = previous {
+                std::fs::create_dir(&target).unwrap();
+                if full {
+                    write(&target.join("summary.json"), "previous");
+                    write(&target.join("failed/a.diverged.csv"), "an earlier failure");
+                }
+            }
+            let staging = Staging::begin(&target, &target, DirKind::Run).unwrap();
+            write(&staging.path().join("a.diverged.csv"), "failed");
+            let kept = staging.keep_failed().unwrap();
+            if previous == Some(true) {
+                assert_eq!(kept, target.join(FAILED_DIR));
+                assert_eq!(
+                    std::fs::read_to_string(target.join("summary.json")).unwrap(),
+                    "previous"
+                );
+            } else {
+                assert_eq!(kept, target);
+            }
+            assert_eq!(
+                std::fs::read_to_string(kept.join("a.diverged.csv")).unwrap(),
+                "failed"
+            );
+            assert_eq!(std::fs::read_dir(&kept).unwrap().count(), 1, "{name}");
+        }
+        // Nothing beside the three targets: no staging directory is left.
+        assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 3);
+    }
+
+    #[test]
     fn the_two_rename_swap_replaces_the_target_and_leaves_nothing_beside_it() {
         let tmp = tempfile::tempdir().unwrap();
         let target = tmp.path().join("run");
