@@ -79,12 +79,7 @@ fn estimate_output_through_a_symbolic_link_updates_the_target_and_keeps_the_link
     std::fs::remove_file(&target).unwrap();
     let o = estimate_to(link.as_os_str());
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    assert!(
-        std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink()
-    );
+    assert!(is_link(&link), "the link is kept");
     assert_eq!(std::fs::read_to_string(&target).unwrap(), section);
 }
 
@@ -154,6 +149,14 @@ fn snapshot(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
         }
     }
     out
+}
+
+/// Whether `path` is a symbolic link (not followed).
+fn is_link(path: &Path) -> bool {
+    std::fs::symlink_metadata(path)
+        .unwrap()
+        .file_type()
+        .is_symlink()
 }
 
 /// Sorted names in `dir`.
@@ -421,12 +424,7 @@ fn a_directory_that_is_not_a_previous_run_is_refused_and_kept() {
     std::os::unix::fs::symlink("run", &link).unwrap();
     let o = run_into(&turning_circle(), &link, &["--dt", "0.02"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    assert!(
-        std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink()
-    );
+    assert!(is_link(&link), "the link is kept");
     let (cases, csvs) = summary_cases_and_csvs(&run);
     assert_eq!((cases.len(), cases), (7, csvs));
 }

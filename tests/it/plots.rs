@@ -41,6 +41,15 @@ fn run_dir() -> RunDir {
     dir
 }
 
+/// Writes `dir/summary.json` of a `schedule` run with one case, `s`, whose CSV is `s.csv`.
+fn write_one_case_summary(dir: &Path) {
+    std::fs::write(
+        dir.join("summary.json"),
+        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
+    )
+    .unwrap();
+}
+
 /// Runs `scenario` into a fresh temporary directory with `--plot`.
 fn run_with_plot(scenario: &str) -> (RunDir, Output) {
     let dir = run_dir();
@@ -477,11 +486,7 @@ fn plot_without_summary_exits_2_naming_the_path() {
 #[test]
 fn plot_names_a_csv_that_lacks_a_column() {
     let dir = run_dir();
-    std::fs::write(
-        dir.path().join("summary.json"),
-        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
-    )
-    .unwrap();
+    write_one_case_summary(dir.path());
     std::fs::write(dir.path().join("s.csv"), "t_s,x_m\n0.0,0.0\n").unwrap();
     let o = acutus([OsStr::new("plot"), dir.path().as_os_str()]);
     assert_eq!(o.status.code(), Some(2));
@@ -495,11 +500,7 @@ fn plot_names_a_csv_that_lacks_a_column() {
 #[test]
 fn plot_names_a_csv_whose_row_has_the_wrong_length() {
     let dir = run_dir();
-    std::fs::write(
-        dir.path().join("summary.json"),
-        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
-    )
-    .unwrap();
+    write_one_case_summary(dir.path());
     let header = acutus::output::STATE_COLUMNS.join(",");
     let row = vec!["0.0"; 14].join(",");
     std::fs::write(
@@ -523,11 +524,7 @@ fn plot_names_a_csv_whose_row_has_the_wrong_length() {
 fn a_data_error_is_a_run_error_naming_the_file_and_the_column() {
     use acutus::output::{OutputError, RunDataError, plot::plot_dir, schema};
     let dir = run_dir();
-    std::fs::write(
-        dir.path().join("summary.json"),
-        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
-    )
-    .unwrap();
+    write_one_case_summary(dir.path());
     std::fs::write(dir.path().join("s.csv"), "t_s,x_m\n0.0,0.0\n").unwrap();
     match plot_dir(dir.path()) {
         Err(OutputError::Run {
@@ -591,11 +588,7 @@ fn acutus_within(args: &[&OsStr], limit: std::time::Duration) -> Output {
 fn plot_of_columns_spanning_the_whole_f64_range_ends() {
     use acutus::output::schema;
     let dir = run_dir();
-    std::fs::write(
-        dir.path().join("summary.json"),
-        r#"{"scenario": "s", "kind": "schedule", "cases": [{"name": "s", "csv": "s.csv"}]}"#,
-    )
-    .unwrap();
+    write_one_case_summary(dir.path());
     let mut csv = format!("{}\n", schema::STATE_COLUMNS.join(","));
     // x and z from -1e308 to 1e308 (max - min overflows), a NaN and an infinity in y.
     for (t, v, y) in [
