@@ -16,7 +16,7 @@ use serde::Deserialize;
 use std::fmt;
 
 mod dopri5;
-pub use dopri5::{AdaptiveError, AdaptiveStats, Dense, Dopri5, Tolerances};
+pub use dopri5::{AdaptiveError, AdaptiveStats, Dense, Dopri5, ToleranceError, Tolerances};
 
 /// Largest number of stages a tableau may have.
 pub const MAX_STAGES: usize = 4;

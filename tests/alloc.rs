@@ -6,9 +6,11 @@
 
 use acutus::config::{InputTiming, WrenchFrame};
 use acutus::fixtures;
-use acutus::integrator::Method;
+use acutus::integrator::{Method, Tolerances};
 use acutus::output::OutputError;
-use acutus::scenario::{Observer, PiecewiseLinear, RunSettings, Sample, Schedule, simulate};
+use acutus::scenario::{
+    Integrator, Observer, PiecewiseLinear, RunSettings, Sample, Schedule, simulate,
+};
 use acutus::stepping::Stepper;
 use acutus::vehicle::{Inputs, StateVector};
 use nalgebra::Vector6;
@@ -173,6 +175,10 @@ impl Observer for Discard {
 }
 
 fn run(steps: u64, timing: InputTiming) -> usize {
+    run_with(steps, timing, Integrator::default())
+}
+
+fn run_with(steps: u64, timing: InputTiming, integrator: Integrator) -> usize {
     let vehicle = fixtures::buoyant_cylinder();
     // Several breakpoints, so that evaluation searches the table.
     let ts = vec![0.0, 1.0, 2.0, 5.0, 50.0];
@@ -184,7 +190,8 @@ fn run(steps: u64, timing: InputTiming) -> usize {
     let settings = RunSettings::default()
         .with_duration_s(steps as f64 * 0.01)
         .expect("a valid duration")
-        .with_input_timing(timing);
+        .with_input_timing(timing)
+        .with_integrator(integrator);
     let x0: StateVector = fixtures::cylinder_in_motion();
     let mut obs = Discard(0);
     let (n, out) =
@@ -202,6 +209,22 @@ fn simulate_allocates_only_at_setup() {
         // Setup only (the extra-column names and their value buffer): the same count
         // whatever the length of the run. The bound of 32 allows a few per column name and
         // is far below the 1 000 that one allocation per step would give.
+        assert_eq!(
+            short, long,
+            "{timing:?}: allocations grow with the run length"
+        );
+        assert!(short <= 32, "{timing:?}: {short} allocations at setup");
+    }
+}
+
+#[test]
+fn a_dopri5_run_allocates_only_at_setup() {
+    // Dormand-Prince's stages, dense output and restarts live on the stack: held inputs restart
+    // it at every grid point of the ramps here, staged ones let it step across them.
+    let dopri5 = Integrator::Dopri5(Tolerances::new(1e-8, 1e-10).expect("valid tolerances"));
+    for timing in [InputTiming::Held, InputTiming::Stage] {
+        let short = run_with(1_000, timing, dopri5);
+        let long = run_with(10_000, timing, dopri5);
         assert_eq!(
             short, long,
             "{timing:?}: allocations grow with the run length"

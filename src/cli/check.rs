@@ -3,8 +3,9 @@
 use super::CliError;
 use crate::actuators::AdvanceSpeed;
 use crate::config::{Overrides, Source, VehicleFile, load_vehicle_file};
+use crate::math::Number;
 use crate::rigid_body::Coriolis;
-use crate::scenario::Scenario;
+use crate::scenario::{Integrator, RunSettings, Scenario};
 use nalgebra::{Matrix6, SymmetricEigen, Vector3, Vector6};
 use std::io::Write;
 use std::path::Path;
@@ -27,11 +28,9 @@ pub(super) fn check(
         let s = sc.settings();
         writeln!(
             out,
-            "  {} s at dt = {} s ({} steps) with {}, inputs {}, every {} step(s) recorded",
-            s.duration_s(),
-            s.dt_s(),
+            "  {} ({} steps), inputs {}, every {} step(s) recorded",
+            describe_integration(s),
             s.steps(),
-            s.method(),
             match s.input_timing() {
                 crate::config::InputTiming::Held => "held over each step",
                 crate::config::InputTiming::Stage => "evaluated at stage times",
@@ -46,6 +45,21 @@ pub(super) fn check(
         describe_vehicle(&v, out)?;
     }
     Ok(())
+}
+
+/// The run's integration in words: `100 s at dt = 0.01 s with rk4`, or for Dormand-Prince
+/// `100 s sampled every 0.01 s with dopri5 (rtol = 1e-8, atol = 1e-10)`.
+pub(super) fn describe_integration(s: &RunSettings) -> String {
+    match s.integrator() {
+        Integrator::Fixed(m) => format!("{} s at dt = {} s with {m}", s.duration_s(), s.dt_s()),
+        Integrator::Dopri5(tol) => format!(
+            "{} s sampled every {} s with dopri5 (rtol = {}, atol = {})",
+            s.duration_s(),
+            s.dt_s(),
+            Number(tol.rtol),
+            Number(tol.atol)
+        ),
+    }
 }
 
 fn v3(v: &Vector3<f64>) -> String {

@@ -325,12 +325,10 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         let cases = summary["cases"].as_array().map_or(0, |c| c.len());
         writeln!(
             out,
-            "{}: {} case(s), {} s at dt = {} s with {}, vehicle {}",
+            "{}: {} case(s), {}, vehicle {}",
             scenario.name(),
             cases,
-            scenario.settings().duration_s(),
-            scenario.settings().dt_s(),
-            scenario.settings().method(),
+            check::describe_integration(scenario.settings()),
             scenario.vehicle().name()
         )?;
         writeln!(out, "wrote {}", dir.display())?;

@@ -23,10 +23,10 @@ pub use matrix::SquareMatrix;
 pub(crate) use scenario::missing_section;
 pub use scenario::{
     ArmsConfig, CommonConfig, FlightConfig, FlightPhaseConfig, FlightScenarioConfig, HoverConfig,
-    HoverScenarioConfig, InitialConfig, InputTiming, Interpolation, OutputConfig, Overrides,
-    PhaseConfig, PhaseKindConfig, PitchConfig, PitchScenarioConfig, Reversal, ScenarioConfig,
-    ScenarioKind, ScheduleConfig, ScheduleScenarioConfig, SignalConfig, SurfacePhaseConfig,
-    TransitionScenarioConfig, TurningCircleConfig, TurningCircleScenarioConfig,
+    HoverScenarioConfig, InitialConfig, InputTiming, IntegratorName, Interpolation, OutputConfig,
+    Overrides, PhaseConfig, PhaseKindConfig, PitchConfig, PitchScenarioConfig, Reversal,
+    ScenarioConfig, ScenarioKind, ScheduleConfig, ScheduleScenarioConfig, SignalConfig,
+    SurfacePhaseConfig, TransitionScenarioConfig, TurningCircleConfig, TurningCircleScenarioConfig,
     UnderwaterPhaseConfig, UntilConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
     ZigzagScenarioConfig,
 };

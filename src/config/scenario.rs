@@ -127,7 +127,11 @@ pub struct CommonConfig {
     /// Fixed step, s, in (0, duration_s] (default 0.01).
     pub dt_s: f64,
     /// Integrator (default `rk4`).
-    pub integrator: Method,
+    pub integrator: IntegratorName,
+    /// `rtol`: Dormand-Prince's relative tolerance (only with `integrator = "dopri5"`).
+    pub rtol: Option<f64>,
+    /// `atol`: Dormand-Prince's absolute tolerance (only with `integrator = "dopri5"`).
+    pub atol: Option<f64>,
     /// Input evaluation within a step (default `held`).
     pub input_timing: InputTiming,
     /// `[initial]` state (default: at rest at the origin, level, heading north).
@@ -209,6 +213,36 @@ pub struct TransitionScenarioConfig {
     pub medium_rule: Option<MediumRule>,
 }
 
+/// The `integrator` key: a fixed-step method by its name, or `dopri5`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorName {
+    /// `euler`.
+    Euler,
+    /// `heun`.
+    Heun,
+    /// `bs3`.
+    Bs3,
+    /// `rk4` (the default).
+    #[default]
+    Rk4,
+    /// `dopri5`: Dormand-Prince 5(4), adaptive, with `rtol` and `atol`.
+    Dopri5,
+}
+
+impl IntegratorName {
+    /// The fixed-step method of this name; `None` for `dopri5`.
+    pub fn fixed(self) -> Option<Method> {
+        match self {
+            IntegratorName::Euler => Some(Method::Euler),
+            IntegratorName::Heun => Some(Method::Heun),
+            IntegratorName::Bs3 => Some(Method::Bs3),
+            IntegratorName::Rk4 => Some(Method::Rk4),
+            IntegratorName::Dopri5 => None,
+        }
+    }
+}
+
 fn default_dt() -> f64 {
     0.01
 }
@@ -229,7 +263,9 @@ macro_rules! flat_file {
             #[serde(default = "default_dt")]
             dt_s: f64,
             #[serde(default)]
-            integrator: Method,
+            integrator: IntegratorName,
+            rtol: Option<f64>,
+            atol: Option<f64>,
             #[serde(default)]
             input_timing: InputTiming,
             #[serde(default)]
@@ -250,6 +286,8 @@ macro_rules! flat_file {
                         start_time_s: f.start_time_s,
                         dt_s: f.dt_s,
                         integrator: f.integrator,
+                        rtol: f.rtol,
+                        atol: f.atol,
                         input_timing: f.input_timing,
                         initial: f.initial,
                         output: f.output,
@@ -675,7 +713,7 @@ mod tests {
         let cfg = ScenarioConfig::parse(&src("kind = \"schedule\"\nduration_s = 2.0\n")).unwrap();
         let c = cfg.common();
         assert_eq!((c.dt_s, c.start_time_s), (0.01, 0.0));
-        assert_eq!(c.integrator, Method::Rk4);
+        assert_eq!(c.integrator, IntegratorName::Rk4);
         assert_eq!(c.input_timing, InputTiming::Held);
         assert_eq!(c.output.decimation, 1);
         let ScenarioConfig::Schedule(s) = &cfg else {

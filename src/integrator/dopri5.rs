@@ -112,16 +112,16 @@ pub struct Tolerances {
 impl Tolerances {
     /// Checked tolerances: `rtol` in [1e-14, 0.1] (below it rounding dominates the error
     /// estimate; above it the error estimate means nothing), `atol` finite and > 0.
-    pub fn new(rtol: f64, atol: f64) -> Result<Self, AdaptiveError> {
+    pub fn new(rtol: f64, atol: f64) -> Result<Self, ToleranceError> {
         if !(1e-14..=0.1).contains(&rtol) {
-            return Err(AdaptiveError::Tolerance {
+            return Err(ToleranceError {
                 name: "rtol",
                 constraint: "in [1e-14, 0.1]",
                 value: rtol,
             });
         }
         if atol.is_nan() || atol <= 0.0 || atol.is_infinite() {
-            return Err(AdaptiveError::Tolerance {
+            return Err(ToleranceError {
                 name: "atol",
                 constraint: "finite and > 0",
                 value: atol,
@@ -131,19 +131,24 @@ impl Tolerances {
     }
 }
 
+/// A tolerance or step bound outside its range ([`Tolerances::new`], [`Dopri5::new`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{name} must be {constraint}, got {value}")]
+pub struct ToleranceError {
+    /// `rtol`, `atol` or `h_max`.
+    pub name: &'static str,
+    /// The range it must be in.
+    pub constraint: &'static str,
+    /// The value given.
+    pub value: f64,
+}
+
 /// Why an adaptive integration stopped.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AdaptiveError {
-    /// A tolerance or step bound outside its range ([`Tolerances::new`], [`Dopri5::new`]).
-    #[error("{name} must be {constraint}, got {value}")]
-    Tolerance {
-        /// `rtol`, `atol` or `h_max`.
-        name: &'static str,
-        /// The range it must be in.
-        constraint: &'static str,
-        /// The value given.
-        value: f64,
-    },
+    /// A tolerance or step bound outside its range.
+    #[error(transparent)]
+    Tolerance(#[from] ToleranceError),
     /// The step the error estimate asks for fell below the resolution of the time: the
     /// solution is singular, or it diverged (a non-finite derivative rejects every step).
     #[error("the step size fell to {h_s:e} s at t = {t_s} s: the solution diverged or is singular")]
@@ -153,8 +158,8 @@ pub enum AdaptiveError {
         /// The step size that was refused, s.
         h_s: f64,
     },
-    /// The derivative is not finite at the initial state.
-    #[error("the derivative is not finite at the initial state (t = {t_s} s)")]
+    /// The derivative is not finite at the initial state, or where [`Dopri5::restart`] starts.
+    #[error("the derivative is not finite where the solver starts, at t = {t_s} s")]
     NonFiniteStart {
         /// Initial time, s.
         t_s: f64,
@@ -169,7 +174,7 @@ pub struct AdaptiveStats {
     /// Steps rejected and retried with a smaller step.
     pub rejected: u64,
     /// Calls of the derivative: 2 to start (k_1 and the initial-step estimate), then 6 per
-    /// step tried (k_7 of an accepted step is the next step's k_1).
+    /// step tried (k_7 of an accepted step is the next step's k_1), and 1 per restart.
     pub evaluations: u64,
 }
 
@@ -232,11 +237,12 @@ impl<const N: usize> Dopri5<N> {
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
     {
         if h_max.is_nan() || h_max <= 0.0 {
-            return Err(AdaptiveError::Tolerance {
+            return Err(ToleranceError {
                 name: "h_max",
                 constraint: "> 0",
                 value: h_max,
-            });
+            }
+            .into());
         }
         let k1 = f(t0, &x0);
         if !k1.iter().all(|k| k.is_finite()) {
@@ -272,6 +278,30 @@ impl<const N: usize> Dopri5<N> {
                 ..AdaptiveStats::default()
             },
         })
+    }
+
+    /// Starts again from (t, x), where the derivative has a discontinuity (inputs that switch,
+    /// a state reset at an event): k₁ is evaluated anew (one call of `f`), and the step size
+    /// to try next, the controller's memory and the counts are kept.
+    pub fn restart<F>(&mut self, t: f64, x: SVector<f64, N>, mut f: F) -> Result<(), AdaptiveError>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    {
+        let k1 = f(t, &x);
+        self.stats.evaluations += 1;
+        if !k1.iter().all(|k| k.is_finite()) {
+            return Err(AdaptiveError::NonFiniteStart { t_s: t });
+        }
+        (self.t, self.x, self.k1) = (t, x, k1);
+        Ok(())
+    }
+
+    /// Applies a projection `p` to the state reached (a quaternion's renormalisation), keeping
+    /// k₁: meant for a change of the order of the tolerance, which the next step's error
+    /// estimate absorbs (Hairer, Lubich & Wanner, *Geometric Numerical Integration*, 2nd ed.,
+    /// 2006, sect. IV.4).
+    pub fn project<P: FnOnce(&mut SVector<f64, N>)>(&mut self, p: P) {
+        p(&mut self.x);
     }
 
     /// Time reached, s.

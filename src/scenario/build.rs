@@ -10,6 +10,7 @@ mod transition;
 use super::flight::Flight;
 use super::manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
 use super::schedule::{ActuatorSchedule, PiecewiseLinear, Schedule};
+use super::settings::Integrator;
 use super::signal::Signal;
 use super::{Case, Plan, RunSettings, Scenario};
 use crate::config::{
@@ -18,6 +19,7 @@ use crate::config::{
     VehicleFile, ZigzagConfig,
 };
 use crate::control::Autopilot;
+use crate::integrator::Tolerances;
 use crate::math::EulerZyx;
 use crate::vehicle::{State, Vehicle};
 use nalgebra::{Vector3, Vector6};
@@ -109,8 +111,42 @@ fn run_settings(
             }
         })?;
     Ok(settings
-        .with_method(c.integrator)
+        .with_integrator(integrator(c, src)?)
         .with_input_timing(c.input_timing))
+}
+
+/// Dormand-Prince's tolerances when the file leaves them out: a relative error of 1e-6 is
+/// below what a vehicle's published coefficients resolve; the absolute one keeps the scale of
+/// a state slot passing through zero (a velocity, a quaternion component) at 1e-9 of its unit.
+pub const DEFAULT_RTOL: f64 = 1e-6;
+/// See [`DEFAULT_RTOL`].
+pub const DEFAULT_ATOL: f64 = 1e-9;
+
+/// The `integrator` with its tolerances; `rtol` and `atol` belong to `dopri5` alone.
+fn integrator(c: &CommonConfig, src: &Source) -> Result<Integrator, ConfigError> {
+    match c.integrator.fixed() {
+        Some(method) => {
+            for (key, v) in [("rtol", c.rtol), ("atol", c.atol)] {
+                if let Some(v) = v {
+                    return Err(src.invalid(
+                        key,
+                        format!("given only with integrator = \"dopri5\" (not \"{method}\")"),
+                        v,
+                    ));
+                }
+            }
+            Ok(Integrator::Fixed(method))
+        }
+        None => {
+            let (rtol, atol) = (
+                c.rtol.unwrap_or(DEFAULT_RTOL),
+                c.atol.unwrap_or(DEFAULT_ATOL),
+            );
+            Tolerances::new(rtol, atol)
+                .map(Integrator::Dopri5)
+                .map_err(|e| src.invalid(e.name, e.constraint, e.value))
+        }
+    }
 }
 
 /// A step out of its range, blamed on where it came from: `--dt` on the command line when the

@@ -9,6 +9,7 @@
 //! and writes through `crate::output`; default paths are the caller's (the CLI passes them in
 //! [`Overrides`]).
 
+mod adaptive;
 mod build;
 mod events;
 mod flight;
@@ -34,7 +35,7 @@ pub use runner::{
     StopReason, simulate,
 };
 pub use schedule::{ActuatorSchedule, PiecewiseLinear, Schedule};
-pub use settings::{RunSettings, SettingsError};
+pub use settings::{Integrator, RunSettings, SettingsError};
 pub use signal::{Breakpoints, Signal};
 pub use transition::{ArmMotion, Arms, Phase, PhaseKind, Transition, Until};
 pub use writer::{
@@ -219,6 +220,13 @@ impl Scenario {
     /// The scenario integrated with `method` instead (no check depends on the method).
     pub fn with_method(mut self, method: Method) -> Self {
         self.settings = self.settings.with_method(method);
+        self
+    }
+
+    /// The scenario integrated with `integrator` instead (no check depends on it): a fixed-step
+    /// method at `dt_s`, or Dormand-Prince sampled every `dt_s`.
+    pub fn with_integrator(mut self, integrator: Integrator) -> Self {
+        self.settings = self.settings.with_integrator(integrator);
         self
     }
 

@@ -1,9 +1,11 @@
-//! The fixed-step driver loop: advances the integrator, runs the discrete logic between steps,
-//! checks for divergence and hands samples to observers.
+//! The driver loop: advances the integrator, runs the discrete logic between steps, checks for
+//! divergence and hands samples to observers. The fixed-step loop is here; the Dormand-Prince
+//! loop, on the same grid of samples, is `adaptive.rs`.
 
-use super::settings::RunSettings;
+use super::adaptive;
+use super::settings::{Integrator, RunSettings};
 use crate::config::InputTiming;
-use crate::integrator::{ButcherTableau, Method};
+use crate::integrator::{AdaptiveError, AdaptiveStats, ButcherTableau, Method, Tolerances};
 use crate::math::Number;
 use crate::output::OutputError;
 use crate::stepping::Stepper;
@@ -200,6 +202,26 @@ pub enum SimError {
         /// The run's integration method.
         method: Method,
     },
+    /// Dormand-Prince could not go on: its step size fell below the clock's resolution (the
+    /// solution diverges or is singular there), or the derivative was not finite where it
+    /// started again after an event.
+    #[error(
+        "simulation failed: dopri5 (rtol = {}, atol = {}) stopped: {reason}; last accepted \
+         state: {}",
+        Number(tolerances.rtol),
+        Number(tolerances.atol),
+        describe(last_state)
+    )]
+    Adaptive {
+        /// Time reached, s.
+        t_s: f64,
+        /// What the solver reported.
+        reason: AdaptiveError,
+        /// The last accepted state.
+        last_state: Box<StateVector>,
+        /// The run's tolerances.
+        tolerances: Tolerances,
+    },
 }
 
 /// What to try after a divergence: the fixed step halved (`--dt` on the command line, `dt_s`
@@ -242,7 +264,7 @@ impl std::fmt::Display for StepTime {
     }
 }
 
-fn describe(x: &StateVector) -> String {
+pub(super) fn describe(x: &StateVector) -> String {
     let s = State::from_vector(x);
     let e = s.euler();
     format!(
@@ -272,8 +294,12 @@ pub struct RunOutcome {
     pub t_s: f64,
     /// Final state.
     pub state: StateVector,
-    /// Steps taken.
+    /// Sample intervals completed: steps of the fixed step, or intervals of `dt_s` covered by
+    /// Dormand-Prince's steps.
     pub steps: u64,
+    /// Dormand-Prince's accepted and rejected steps and derivative calls (`None` for a
+    /// fixed-step method).
+    pub adaptive: Option<AdaptiveStats>,
 }
 
 /// A run that failed, with what it had reached (observers have seen every finite sample).
@@ -312,14 +338,60 @@ fn advance<D: Driver>(
     }
 }
 
-/// Runs from `x0` at t = 0 to the end time or until the driver stops, passing every step to
-/// `observer`. Between steps, in this order: event location (if the driver watches one),
-/// divergence check, [`Driver::after_step`], observation.
+/// Hands a sample to the observer: the inputs at the sample and, when it is recorded, the
+/// driver's extra columns (kept here, so that a sample allocates nothing).
+pub(super) struct Samples<'v> {
+    vehicle: &'v Vehicle,
+    extras: Vec<f64>,
+}
+
+impl<'v> Samples<'v> {
+    pub(super) fn new<D: Driver>(vehicle: &'v Vehicle, driver: &D) -> Self {
+        Self {
+            vehicle,
+            extras: vec![0.0; driver.extra_columns().len()],
+        }
+    }
+
+    /// The sample of `x` at `t`, written when `record`.
+    pub(super) fn observe<D: Driver, O: Observer>(
+        &mut self,
+        t: f64,
+        x: &StateVector,
+        record: bool,
+        driver: &D,
+        observer: &mut O,
+    ) -> Result<(), OutputError> {
+        let u = driver.inputs(t, x);
+        if record {
+            driver.extras(t, x, &u, &mut self.extras);
+        }
+        observer.observe(&Sample {
+            t_s: t,
+            x,
+            inputs: &u,
+            zeta: self.vehicle.zeta(x, &u),
+            record,
+            extras: &self.extras,
+        })
+    }
+}
+
+/// Runs from `x0` at the start time to the end time or until the driver stops, passing every
+/// sample to `observer`: at the start and at every t_k = t0 + k·h (not accumulated), h being
+/// `dt_s`; the last sample at the end (or where the driver stopped). At each sample, in this
+/// order: event location inside the interval before it (if the driver watches one), divergence
+/// check, [`Driver::after_step`], observation.
 ///
-/// Time is t_k = t0 + k·h (not accumulated). An event inside step k splits it at the located
-/// time t_e: the state is advanced to t_e, [`Driver::on_event`] runs, and the step is completed
-/// from t_e to t_{k+1}; an input breakpoint inside a step ([`Driver::next_breakpoint`]) splits it
-/// the same way. The time grid and the output rows stay on multiples of h.
+/// With a fixed-step method, each interval is one step. An event inside step k splits it at
+/// the located time t_e: the state is advanced to t_e, [`Driver::on_event`] runs, and the step
+/// is completed from t_e to t_{k+1}; an input breakpoint inside a step
+/// ([`Driver::next_breakpoint`]) splits it the same way. The time grid and the output rows stay
+/// on multiples of h.
+///
+/// With [`Integrator::Dopri5`], Dormand-Prince's steps run across the intervals, each sample
+/// read from the dense output of the step that covers it (see `adaptive.rs` for where the
+/// solver starts again).
 pub fn simulate<D: Driver, O: Observer>(
     vehicle: &Vehicle,
     settings: &RunSettings,
@@ -327,36 +399,48 @@ pub fn simulate<D: Driver, O: Observer>(
     driver: &mut D,
     observer: &mut O,
 ) -> Result<RunOutcome, RunError> {
-    let tableau = settings.method().tableau();
+    match settings.integrator() {
+        Integrator::Fixed(method) => {
+            simulate_fixed(vehicle, settings, method, x0, driver, observer)
+        }
+        Integrator::Dopri5(tolerances) => adaptive::simulate(
+            vehicle,
+            &adaptive::AdaptiveRun {
+                settings,
+                tolerances,
+            },
+            x0,
+            driver,
+            observer,
+        ),
+    }
+}
+
+/// [`simulate`] with a fixed-step method.
+fn simulate_fixed<D: Driver, O: Observer>(
+    vehicle: &Vehicle,
+    settings: &RunSettings,
+    method: Method,
+    x0: &StateVector,
+    driver: &mut D,
+    observer: &mut O,
+) -> Result<RunOutcome, RunError> {
+    let tableau = method.tableau();
     let timing = settings.input_timing();
     let n = settings.steps();
     let mut stepper = Stepper::new(vehicle);
-    let mut extras = vec![0.0; driver.extra_columns().len()];
+    let mut samples = Samples::new(vehicle, driver);
     let mut x = *x0;
     driver.plan(settings);
     driver.initialize(settings.time(0), &mut x);
-    let mut observe = |t: f64, x: &StateVector, record: bool, driver: &D, observer: &mut O| {
-        let u = driver.inputs(t, x);
-        if record {
-            driver.extras(t, x, &u, &mut extras);
-        }
-        observer.observe(&Sample {
-            t_s: t,
-            x,
-            inputs: &u,
-            zeta: vehicle.zeta(x, &u),
-            record,
-            extras: &extras,
-        })
-    };
     let diverged = |t_s: f64, last_t_s: f64, x: &StateVector| SimError::Diverged {
         t_s,
         last_t_s,
         last_state: Box::new(*x),
         dt_s: settings.dt_s(),
-        method: settings.method(),
+        method,
     };
-    observe(settings.time(0), &x, true, driver, observer)?;
+    samples.observe(settings.time(0), &x, true, driver, observer)?;
     for k in 0..n {
         let t_end = settings.time(k + 1);
         let mut t = settings.time(k);
@@ -418,7 +502,7 @@ pub fn simulate<D: Driver, O: Observer>(
         // t is the time of x: t_end, or an event time when the driver stopped there.
         let t_now = t;
         let last = k + 1 == n || flow == Flow::Stop;
-        observe(
+        samples.observe(
             t_now,
             &x,
             last || (k + 1) % settings.decimation() == 0,
@@ -431,6 +515,7 @@ pub fn simulate<D: Driver, O: Observer>(
                 t_s: t_now,
                 state: x,
                 steps: k + 1,
+                adaptive: None,
             });
         }
     }
@@ -439,6 +524,7 @@ pub fn simulate<D: Driver, O: Observer>(
         t_s: settings.time(n),
         state: x,
         steps: n,
+        adaptive: None,
     })
 }
 

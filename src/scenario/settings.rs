@@ -1,10 +1,42 @@
-//! The settings of one run: integration method, fixed step, duration, start time, input timing
-//! and decimation, checked together when built ([`RunSettings`]), and the time grid they define.
+//! The settings of one run: integrator (a fixed-step method, or Dormand-Prince with its
+//! tolerances), step, duration, start time, input timing and decimation, checked together when built ([`RunSettings`]), and the time grid they define.
 //! Read by the runner; built by the scenario validation from a file's keys, or by a library
 //! caller in code.
 
 use crate::config::InputTiming;
-use crate::integrator::Method;
+use crate::integrator::{Method, Tolerances};
+use std::fmt;
+
+/// How a run is integrated.
+///
+/// - [`Integrator::Fixed`]: an explicit Runge-Kutta method at the fixed step `dt_s`.
+/// - [`Integrator::Dopri5`]: Dormand-Prince 5(4) with its step chosen by the error estimate
+///   ([`crate::integrator::Dopri5`]); `dt_s` is then the sample and control interval only: the
+///   interval at which held inputs are read, the discrete logic runs and rows are written, each
+///   read from the solver's dense output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// A fixed-step method.
+    Fixed(Method),
+    /// Dormand-Prince 5(4) with these tolerances.
+    Dopri5(Tolerances),
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator::Fixed(Method::default())
+    }
+}
+
+impl fmt::Display for Integrator {
+    /// The scenario file's name: `rk4`, `dopri5`, ...
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Integrator::Fixed(m) => m.fmt(f),
+            Integrator::Dopri5(_) => f.write_str("dopri5"),
+        }
+    }
+}
 
 /// Settings of one run, valid by construction: the step and the duration are finite and > 0,
 /// the step is at most the duration, the run is at most 1e12 steps, the start time is finite and
@@ -27,7 +59,7 @@ use crate::integrator::Method;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSettings {
-    method: Method,
+    integrator: Integrator,
     dt_s: f64,
     duration_s: f64,
     input_timing: InputTiming,
@@ -63,7 +95,7 @@ impl SettingsError {
 impl Default for RunSettings {
     fn default() -> Self {
         Self {
-            method: Method::default(),
+            integrator: Integrator::default(),
             dt_s: 0.01,
             duration_s: 1.0,
             input_timing: InputTiming::default(),
@@ -102,9 +134,15 @@ impl RunSettings {
         Self { t0_s, ..self }.checked()
     }
 
-    /// The same settings with another integration method (any method is valid).
+    /// The same settings with another fixed-step method (any method is valid).
     pub fn with_method(self, method: Method) -> Self {
-        Self { method, ..self }
+        self.with_integrator(Integrator::Fixed(method))
+    }
+
+    /// The same settings with another integrator (any is valid: [`Tolerances`] are checked
+    /// when made).
+    pub fn with_integrator(self, integrator: Integrator) -> Self {
+        Self { integrator, ..self }
     }
 
     /// The same settings with another input timing (either is valid).
@@ -174,12 +212,13 @@ impl RunSettings {
         Ok(self)
     }
 
-    /// Integration method.
-    pub fn method(&self) -> Method {
-        self.method
+    /// The integrator.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
     }
 
-    /// Fixed step h, s.
+    /// The step h, s: the fixed step of a [`Integrator::Fixed`] method, the sample and control
+    /// interval of [`Integrator::Dopri5`].
     pub fn dt_s(&self) -> f64 {
         self.dt_s
     }
@@ -247,7 +286,7 @@ mod tests {
     #[test]
     fn defaults_are_the_scenario_files() {
         let s = RunSettings::default();
-        assert_eq!(s.method(), Method::Rk4);
+        assert_eq!(s.integrator(), Integrator::Fixed(Method::Rk4));
         assert_eq!(s.dt_s(), 0.01);
         assert_eq!(s.duration_s(), 1.0);
         assert_eq!(s.input_timing(), InputTiming::Held);

@@ -11,6 +11,7 @@
 
 use super::metrics::TrackMetrics;
 use super::runner::{Observer, RunError, RunOutcome, Sample};
+use super::settings::Integrator;
 use super::settings::RunSettings;
 use crate::config::{InputTiming, ScenarioKind, is_safe_name};
 use crate::output::{CsvRecorder, OutputError, STATE_COLUMNS, schema, write_json};
@@ -251,11 +252,11 @@ impl RunSummary {
     /// The summary as JSON.
     pub fn to_json(&self) -> Value {
         let s = &self.settings;
-        json!({
+        let mut summary = json!({
             "scenario": self.scenario,
             "kind": self.kind.as_str(),
             "vehicle": self.vehicle,
-            "integrator": s.method().to_string(),
+            "integrator": s.integrator().to_string(),
             "dt_s": s.dt_s(),
             "duration_s": s.duration_s(),
             "input_timing": match s.input_timing() {
@@ -263,7 +264,12 @@ impl RunSummary {
                 InputTiming::Stage => "stage",
             },
             "cases": self.cases,
-        })
+        });
+        if let Integrator::Dopri5(tol) = s.integrator() {
+            summary["rtol"] = json!(tol.rtol);
+            summary["atol"] = json!(tol.atol);
+        }
+        summary
     }
 
     /// Writes `dir/summary.json` (pretty-printed, under a temporary name until complete;
@@ -284,8 +290,9 @@ impl RunSummary {
 
 /// A case's `metrics` as the runner writes them: the driver's own `metrics`, then each of the
 /// `track` metrics they do not already hold, then `final_state` (the outcome's time and state,
-/// keyed by the CSV column names, [`final_state_json`]) and `steps`; a negative zero anywhere
-/// is written as 0.
+/// keyed by the CSV column names, [`final_state_json`]), `steps` and, for Dormand-Prince,
+/// `solver` (accepted and rejected steps, derivative calls); a negative zero anywhere is written
+/// as 0.
 pub fn case_metrics(
     metrics: Map<String, Value>,
     track: &TrackMetrics,
@@ -302,6 +309,16 @@ pub fn case_metrics(
         final_state_json(outcome.t_s, &outcome.state),
     );
     map.insert("steps".into(), json!(outcome.steps));
+    if let Some(a) = outcome.adaptive {
+        map.insert(
+            "solver".into(),
+            json!({
+                "accepted_steps": a.accepted,
+                "rejected_steps": a.rejected,
+                "derivative_evaluations": a.evaluations,
+            }),
+        );
+    }
     let mut metrics = Value::Object(map);
     positive_zeros(&mut metrics);
     metrics

@@ -100,15 +100,7 @@ impl<'v> Stepper<'v> {
         inputs: &Inputs,
     ) -> StateVector {
         let v = self.vehicle;
-        if !self
-            .prepared_from
-            .as_ref()
-            .is_some_and(|from| same_bits(from, inputs))
-        {
-            self.prepared.update(v, inputs);
-            self.live = Live::new(v, &self.prepared);
-            self.prepared_from = Some(*inputs);
-        }
+        self.prepare(inputs);
         let live = self.live.at(x);
         let (p, (scratch, flows)) = (&self.prepared, &mut self.scratch);
         let mut next = *x;
@@ -153,6 +145,35 @@ impl<'v> Stepper<'v> {
         next
     }
 
+    /// The derivative ẋ = f(x, u) of [`Vehicle::derivative`] at `x` with `inputs`, for a solver
+    /// that is not a tableau's step ([`crate::integrator::Dopri5`]): the inputs are prepared only
+    /// if they differ from the previous call's or step's, as [`Stepper::step`] does, and the
+    /// result is [`Vehicle::derivative`]'s, bit for bit.
+    #[inline]
+    pub fn derivative(&mut self, x: &StateVector, inputs: &Inputs) -> StateVector {
+        self.prepare(inputs);
+        let mut dx = StateVector::zeros();
+        let (p, flows) = (&self.prepared, &mut self.scratch.1);
+        self.vehicle
+            .derivative_prepared(x, p, STATE_DIM, &mut dx, flows);
+        dx
+    }
+
+    /// Prepares `inputs` unless the last prepared inputs have the same bits, and finds the
+    /// state slots a step with them can change.
+    #[inline(always)]
+    fn prepare(&mut self, inputs: &Inputs) {
+        if !self
+            .prepared_from
+            .as_ref()
+            .is_some_and(|from| same_bits(from, inputs))
+        {
+            self.prepared.update(self.vehicle, inputs);
+            self.live = Live::new(self.vehicle, &self.prepared);
+            self.prepared_from = Some(*inputs);
+        }
+    }
+
     /// How many control surfaces the last prepared inputs evaluate two at a time in packed
     /// lanes (0 when none do: fewer than two surfaces, one off the in-plane evaluation, or
     /// nothing prepared in water yet).
@@ -164,7 +185,7 @@ impl<'v> Stepper<'v> {
 /// Whether two inputs are the same bit for bit (so that what was prepared from one is what the
 /// other would give: `==` takes 0.0 for −0.0 and never NaN for NaN).
 #[inline(always)]
-fn same_bits(a: &Inputs, b: &Inputs) -> bool {
+pub(crate) fn same_bits(a: &Inputs, b: &Inputs) -> bool {
     // The differing bits of every pair ORed together, without an early exit: a loop the
     // compiler turns into a few packed XORs and ORs.
     #[inline(always)]

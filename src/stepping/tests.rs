@@ -144,6 +144,11 @@ proptest! {
             let bits = |s: &StateVector| s.map(f64::to_bits);
             prop_assert_eq!(bits(&paired), bits(&single), "{}", name);
             prop_assert_eq!(bits(&fresh), bits(&single), "{}", name);
+            // The derivative alone (Dormand-Prince's path), through the same prepared inputs
+            // and after a change of them.
+            prop_assert_eq!(bits(&stepper.derivative(&x, &u)), bits(&v.derivative(&x, &u)));
+            let other = Inputs { thrusters_v: [4.0, 0.0, 0.0, 0.0], ..u };
+            prop_assert_eq!(bits(&stepper.derivative(&x, &other)), bits(&v.derivative(&x, &other)));
         }
     }
 }

@@ -3,6 +3,7 @@
 //! call counts, the command-line interface, and the library's standard output writer.
 
 mod actuator_dynamics;
+mod adaptive;
 mod aerial;
 mod analytic;
 mod animate;

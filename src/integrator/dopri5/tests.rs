@@ -3,7 +3,7 @@
 //! the step-size control) and the fixed-step RK4 on a 6-DOF vehicle.
 
 use super::*;
-use nalgebra::{Vector2, Vector3, Vector4};
+use nalgebra::{Vector1, Vector2, Vector3, Vector4};
 
 /// The coefficients as a 7-stage tableau: a (with row 7), c, and a weight vector.
 fn sum(w: &[f64; 7], g: impl Fn(usize) -> f64) -> f64 {
@@ -271,7 +271,7 @@ fn bad_tolerances_a_bad_start_and_a_blow_up_are_errors() {
         (1e-6, -1.0),
     ] {
         let e = Tolerances::new(rtol, atol).unwrap_err();
-        assert!(matches!(e, AdaptiveError::Tolerance { .. }), "{e}");
+        assert!(matches!(e, ToleranceError { .. }), "{e}");
     }
     assert_eq!(
         Tolerances::new(0.5, 1e-6).unwrap_err().to_string(),
@@ -322,4 +322,42 @@ fn a_six_dof_vehicle_matches_rk4_at_a_small_step() {
     assert!((s.x() - x).amax() < 1e-9, "{}", (s.x() - x).amax());
     // The same accuracy for fewer than half RK4's 20 000 derivative calls (7 730 here).
     assert!(s.stats().evaluations < 10_000, "{:?}", s.stats());
+}
+
+#[test]
+fn a_restart_takes_the_new_state_keeps_the_step_size_and_costs_one_call() {
+    // x' = −x from 1: after 0.5 s, restart at x = 2 (a reset). The solution from there is
+    // 2 e^{−(t − 0.5)}, which the solver follows to its tolerance; the step size it had
+    // learned carries over, and the counts grow by exactly one derivative call.
+    let f = |_: f64, x: &Vector1<f64>| -x;
+    let tols = Tolerances::new(1e-10, 1e-12).unwrap();
+    let mut s = Dopri5::new(0.0, Vector1::new(1.0), tols, 1.0, f).unwrap();
+    s.integrate(0.5, f, |_| {}).unwrap();
+    assert!((s.x()[0] - (-0.5f64).exp()).abs() < 1e-9);
+    let (h, before) = (s.next_step_s(), s.stats());
+    s.restart(0.5, Vector1::new(2.0), f).unwrap();
+    assert_eq!((s.t(), s.x()[0], s.next_step_s()), (0.5, 2.0, h));
+    assert_eq!(
+        s.stats(),
+        AdaptiveStats {
+            evaluations: before.evaluations + 1,
+            ..before
+        }
+    );
+    s.integrate(1.5, f, |_| {}).unwrap();
+    assert!(
+        (s.x()[0] - 2.0 * (-1.0f64).exp()).abs() < 1e-9,
+        "{}",
+        s.x()[0]
+    );
+    // A restart where the derivative is not finite is refused, at its time.
+    let nan = |_: f64, _: &Vector1<f64>| Vector1::new(f64::NAN);
+    assert_eq!(
+        s.restart(1.5, Vector1::new(1.0), nan).unwrap_err(),
+        AdaptiveError::NonFiniteStart { t_s: 1.5 }
+    );
+    // A projection changes the state reached and nothing else.
+    let (t, h) = (s.t(), s.next_step_s());
+    s.project(|x| x[0] = 3.0);
+    assert_eq!((s.t(), s.x()[0], s.next_step_s()), (t, 3.0, h));
 }
