@@ -429,6 +429,25 @@ mod tests {
         assert!(!kutta3.is_chain());
     }
 
+    #[test]
+    fn a_tableau_without_stages_leaves_the_state_as_it_is() {
+        // The fields are public, so a caller can build s = 0: x + h Σ over no stages is x,
+        // with no call of f (the chain path, which reads the last stage, must not take it).
+        let empty = ButcherTableau {
+            name: "none",
+            stages: 0,
+            ..Method::Euler.tableau()
+        };
+        assert!(!empty.is_chain());
+        let x = Vector2::new(1.0, -2.0);
+        let mut calls = 0;
+        let next = empty.step(0.0, 0.1, &x, |_, x| {
+            calls += 1;
+            *x
+        });
+        assert_eq!((next, calls), (x, 0));
+    }
+
     proptest! {
         #[test]
         fn the_chain_step_is_the_general_step_to_the_bit(

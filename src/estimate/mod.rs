@@ -74,6 +74,7 @@
 
 mod error;
 mod fit;
+pub mod hull;
 mod table;
 
 pub(crate) use error::Line;

@@ -555,6 +555,22 @@ mod tests {
         }
 
         #[test]
+        fn a_diagonal_damping_with_sign_dependent_coefficients_picks_them_by_sign(
+            lp in prop::array::uniform6(0.0f64..50.0),
+            ln in prop::array::uniform6(0.0f64..50.0),
+            qp in prop::array::uniform6(0.0f64..50.0),
+            nu in prop::array::uniform6(-3.0f64..3.0),
+        ) {
+            // No cross terms, but other coefficients for negative velocities (a hull's
+            // fore-aft asymmetry): the sign-blind fast path would apply the positive ones.
+            let diag = |a: [f64; 6]| Matrix6::from_diagonal(&Vector6::from(a));
+            let d = Damping::asymmetric(diag(lp), diag(qp), diag(ln), diag(qp));
+            prop_assert_eq!(d.symmetric_diagonal, lp == ln);
+            let nu = Vector6::from(nu);
+            prop_assert_eq!(d.wrench(&nu), dense_wrench(&d, &nu));
+        }
+
+        #[test]
         fn positive_diagonal_damping_dissipates(
             l in prop::array::uniform6(0.0f64..50.0),
             q in prop::array::uniform6(0.0f64..50.0),

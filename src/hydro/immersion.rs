@@ -115,6 +115,23 @@ mod tests {
     }
 
     #[test]
+    fn a_vertical_cylinder_cut_between_slices_wets_whole_slices() {
+        // Nose up (θ = 90°): each slice is a disc whose vertical extent is its thickness Δ, so
+        // with the waterline between slices 6 and 7 (from the tail) the six lower slices are
+        // wholly wet and the rest dry: σ = 6/24, and the centroid is the middle of the wetted
+        // length, on the axis (a tilted slice's extent r √(1 − n_z²) + (Δ/2)|n_z| is Δ/2 here).
+        let h = hull();
+        assert_eq!(h.size_m(), (0.62, 0.064));
+        let r = Attitude::from_euler_zyx(EulerZyx::from_degrees(0.0, 90.0, 0.0)).r_nb();
+        let dx = 0.62 / SLICES as f64;
+        let x_cut = -0.31 + 6.0 * dx;
+        let w = h.wetted(h.centre_m.x + x_cut, &r);
+        assert_relative_eq!(w.fraction, 0.25, epsilon = 1e-12);
+        let expect = h.centre_m + Vector3::new(-0.31 + 3.0 * dx, 0.0, 0.0);
+        assert_relative_eq!(w.centroid_m, expect, epsilon = 1e-9);
+    }
+
+    #[test]
     fn fraction_is_continuous_and_monotonic_in_depth_at_any_attitude() {
         let h = hull();
         for pitch in [0.0, 20.0, 60.0, 89.0, 90.0] {

@@ -352,3 +352,46 @@ impl Vehicle {
         0.5 * nu.dot(&(self.hull_in(medium).mass_matrix() * nu))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures;
+
+    #[test]
+    fn kinetic_energy_is_half_nu_m_nu_and_a_free_body_keeps_it() {
+        // The cylinder in surge at 2 m/s and yaw at 0.5 rad/s: ½ (m + X_u̇) u² + ½ (I_zz + N_ṙ)
+        // r², its M being diagonal (fixtures::buoyant_cylinder): X_u̇ = 0.1 ρπr²L, N_ṙ = ρπr²L³/12.
+        let v = fixtures::buoyant_cylinder();
+        let (m, rho) = (
+            fixtures::CYLINDER_MASS_KG,
+            Environment::default().water_density_kg_m3,
+        );
+        let a = rho * std::f64::consts::PI * 0.06f64.powi(2);
+        let izz = m * (3.0 * 0.06f64.powi(2) + 1.0) / 12.0;
+        let mut x = fixtures::at_rest_at_depth(2.0);
+        x[IDX_VEL] = 2.0;
+        x[IDX_VEL + 5] = 0.5;
+        let expect = 0.5 * (m + 0.1 * a) * 4.0 + 0.5 * (izz + a / 12.0) * 0.25;
+        assert!((v.kinetic_energy(&x) - expect).abs() < 1e-12 * expect);
+        // In air the entrained water is gone: the rigid body's alone.
+        let air = 0.5 * m * 4.0 + 0.5 * izz * 0.25;
+        let e_air = v.kinetic_energy_in(&x, Medium::Air);
+        assert!((e_air - air).abs() < 1e-12 * air, "{e_air} vs {air}");
+        // The torque-free Euler top conserves ½ νᵀ M ν: RK4 at 1 ms over 10 s keeps it to
+        // its local error, (h ω)⁵ per step of ~1 rad/s rotation, far below 1e-9 relative.
+        let top = fixtures::torque_free_body();
+        let mut x = fixtures::at_rest_at_depth(0.0);
+        x[IDX_VEL + 3] = 0.3;
+        x[IDX_VEL + 4] = 1.0;
+        x[IDX_VEL + 5] = 0.1;
+        let e0 = top.kinetic_energy(&x);
+        let rk4 = crate::integrator::Method::Rk4.tableau();
+        let u = Inputs::default();
+        for k in 0..10_000 {
+            x = rk4.step(k as f64 * 1e-3, 1e-3, &x, |_, xs| top.derivative(xs, &u));
+        }
+        let drift = (top.kinetic_energy(&x) - e0).abs() / e0;
+        assert!(drift < 1e-9, "relative energy drift {drift:e}");
+    }
+}

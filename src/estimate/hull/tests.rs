@@ -1,0 +1,125 @@
+//! The estimator against analytic cases (Lamb's spheroid) and Prestero's REMUS 100.
+
+use super::*;
+use std::f64::consts::PI;
+
+/// REMUS 100's Myring parameters (Prestero 2001, table 2.1), nose tip at x = 0.611 m (its
+/// origin at the centre of buoyancy, 0.611 m aft of the nose; Prestero, table 2.4).
+pub(super) fn remus() -> Profile {
+    Profile::Myring {
+        shape: Myring {
+            nose_length_m: 0.191,
+            nose_offset_m: 0.0165,
+            middle_length_m: 0.654,
+            tail_length_m: 0.541,
+            tail_offset_m: 0.0368,
+            diameter_m: 0.191,
+            nose_exponent: 2.0,
+            tail_angle_rad: 0.436,
+        },
+        nose_x_m: 0.611,
+    }
+}
+
+/// REMUS 100's cruciform tail (Prestero 2001, table 2.2 and sect. 4.3): four fins of
+/// S = 6.65e-3 m², effective aspect ratio 2 b²/S = 2.21 (so a span b = 0.0857 m), posts at
+/// x = −0.638 m.
+pub(super) fn remus_fins() -> Vec<FinPair> {
+    let span = (2.21f64 * 6.65e-3 / 2.0).sqrt();
+    [
+        ("rudder", FinPlane::Vertical),
+        ("stern", FinPlane::Horizontal),
+    ]
+    .map(|(name, plane)| FinPair {
+        name: name.into(),
+        plane,
+        area_m2: 6.65e-3,
+        span_m: span,
+        x_m: -0.638,
+    })
+    .to_vec()
+}
+
+/// The spheroid R = b √(1 − (x − x_c)²/a²) as a table of `n` points, dense at the ends.
+pub(super) fn spheroid_table(a: f64, b: f64, n: usize) -> Profile {
+    spheroid_table_at(a, b, 0.0, n)
+}
+
+fn spheroid_table_at(a: f64, b: f64, xc: f64, n: usize) -> Profile {
+    Profile::Table(
+        (0..n)
+            .map(|k| {
+                let phi = PI * (1.0 - k as f64 / (n - 1) as f64);
+                (xc + a * phi.cos(), b * phi.sin().abs())
+            })
+            .collect(),
+    )
+}
+
+#[test]
+fn a_prolate_spheroid_has_lambs_added_mass() {
+    // L/d = 8.4 (a = 0.8 m, b = 0.095 m), centred on the origin and 0.3 m ahead of it. About
+    // its centre: m₁₁ = k₁ρV, m₂₂ = m₃₃ = k₂ρV, m₅₅ = m₆₆ = k′ρV(a² + b²)/5, nothing in roll.
+    // About an origin 0.3 m behind it (x_c = 0.3): Y_ṙ = −m₂₂ x_c, Z_q̇ = m₃₃ x_c,
+    // N_ṙ = −(m₆₆ + m₂₂ x_c²) (the kinetic energy ½m₂₂(v + x_c r)² + ½m₆₆r²). The table's
+    // chords lose 3.9e-8 of the volume (profile.rs), so 1e-6 holds with room.
+    let (a, b, rho) = (0.8, 0.095, 1026.0);
+    let k = KFactors::of(2.0 * a, 2.0 * b).unwrap();
+    let m = rho * 4.0 / 3.0 * PI * a * b * b;
+    let (m22, m66) = (k.k2 * m, k.k_rot * m * (a * a + b * b) / 5.0);
+    for xc in [0.0, 0.3] {
+        let am = added_mass(&spheroid_table_at(a, b, xc, 8001), &[], rho).unwrap();
+        let close = |got: f64, want: f64, what: &str| {
+            assert!(
+                (got - want).abs() <= 1e-6 * want.abs().max(m22 * 1e-3),
+                "x_c {xc}: {what} {got} vs {want}"
+            )
+        };
+        close(am.x_udot, -k.k1 * m, "X_u̇");
+        close(am.y_vdot, -m22, "Y_v̇");
+        close(am.z_wdot, -m22, "Z_ẇ");
+        close(am.m_qdot, -(m66 + m22 * xc * xc), "M_q̇");
+        close(am.n_rdot, -(m66 + m22 * xc * xc), "N_ṙ");
+        close(am.y_rdot, -m22 * xc, "Y_ṙ");
+        close(am.z_qdot, m22 * xc, "Z_q̇");
+        assert_eq!(am.k_pdot, 0.0);
+    }
+}
+
+#[test]
+fn remus_added_mass_is_within_fifteen_per_cent_of_prestero() {
+    // Prestero 2001, tables 4.2 and 4.3 (his estimates, before the sea-trial adjustments of
+    // his table 8.2): X_u̇ −0.930, Y_v̇ = Z_ẇ −35.5, M_q̇ = N_ṙ −4.88, Y_ṙ = −Z_q̇ 1.93,
+    // K_ṗ −0.0141. The estimate, written beside each, is within 15 % of every one:
+    // - X_u̇ −0.945 (+1.6 %): the same spheroid, ρ = 1030 as his;
+    // - Y_v̇ = Z_ẇ −33.76 (−4.9 %) and M_q̇ = N_ṙ −4.26 (−12.6 %): he sums the strip sections
+    //   as they are, while here the hull's part is scaled by the spheroid's k₂ = 0.933 and
+    //   k′(1 + (d/L)²) = 0.822 (the flow around the ends, which strip theory leaves out);
+    //   his pure strip sums are −35.9 and −4.93;
+    // - Y_ṙ = −Z_q̇ 1.973 (+2.2 %);
+    // - K_ṗ −0.0154 (+9.4 %): the fins' tip at R(x) + span along their root, where he takes one
+    //   height, 0.131 m, for the whole root.
+    let am = added_mass(&remus(), &remus_fins(), 1030.0).unwrap();
+    for (got, want, what) in [
+        (am.x_udot, -0.930, "X_u̇"),
+        (am.y_vdot, -35.5, "Y_v̇"),
+        (am.z_wdot, -35.5, "Z_ẇ"),
+        (am.m_qdot, -4.88, "M_q̇"),
+        (am.n_rdot, -4.88, "N_ṙ"),
+        (am.y_rdot, 1.93, "Y_ṙ"),
+        (am.z_qdot, -1.93, "Z_q̇"),
+        (am.k_pdot, -0.0141, "K_ṗ"),
+    ] {
+        let off = got / want - 1.0;
+        assert!(
+            off.abs() < 0.15,
+            "{what}: {got} vs {want} ({:+.1} %)",
+            100.0 * off
+        );
+    }
+    // The written figures, so that a change of method shows here first.
+    assert!(
+        (am.m_qdot + 4.2627).abs() < 1e-3 && (am.y_vdot + 33.758).abs() < 1e-2,
+        "{am:?}"
+    );
+}
