@@ -1,7 +1,9 @@
 //! `acutus estimate`: model parameters from data. `estimate damping` fits damping coefficients
-//! to a CFD table (see [`crate::estimate`]).
+//! to a CFD table (see [`crate::estimate`]); `estimate hull` estimates a hull's derivatives
+//! from its geometry ([`crate::estimate::hull`]).
 
 use super::CliError;
+use crate::config::{derivatives_toml, load_geometry};
 use crate::estimate::{FitModel, FitOptions, fit_file};
 use crate::output::write_file;
 use std::io::Write;
@@ -28,6 +30,28 @@ pub enum EstimateCommand {
     ///
     /// Example: acutus estimate damping cfd/hull.csv -o damping.toml
     Damping(EstimateDampingArgs),
+    /// Estimate the added mass, drag and lift derivatives of an axisymmetric hull with fins
+    /// from its geometry (a Myring profile or a radius table, and fin pairs), by the
+    /// semi-empirical methods of Prestero 2001 (strip theory corrected by Lamb's spheroid,
+    /// cross-flow drag, Hoerner's body lift, Whicker and Fehlner's fin lift, the ITTC friction
+    /// line): print each with its unit and method and write a `[hydrodynamic_derivatives]`
+    /// section for vehicle.toml (docs/estimate.md).
+    ///
+    /// Without -o the section is printed after the report.
+    ///
+    /// Example: acutus estimate hull data/geometry/remus100.toml -o hull.toml
+    Hull(EstimateHullArgs),
+}
+
+/// Arguments of `acutus estimate hull`.
+#[derive(Debug, clap::Args)]
+pub struct EstimateHullArgs {
+    /// Hull geometry (TOML; see docs/estimate.md).
+    pub geometry: PathBuf,
+    /// Write the `[hydrodynamic_derivatives]` section to this file (replaced atomically); `-o -`
+    /// writes only the section to standard output and the report to standard error.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
 }
 
 /// Arguments of `acutus estimate damping`.
@@ -54,7 +78,56 @@ pub struct EstimateDampingArgs {
 pub(super) fn estimate(a: EstimateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     match a.what {
         EstimateCommand::Damping(d) => damping(d, out),
+        EstimateCommand::Hull(h) => hull(h, out),
     }
+}
+
+fn hull(a: EstimateHullArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let geometry = load_geometry(&a.geometry).map_err(crate::Error::from)?;
+    // The geometry's checks (L ≥ 1.01 d) leave a spheroid to every hull they pass.
+    let estimates = geometry.estimate().unwrap_or_default();
+    let toml = derivatives_toml(&geometry, &estimates, &a.geometry);
+    let mut report = format!(
+        "{}: {} derivatives\n",
+        a.geometry.display(),
+        estimates.len()
+    );
+    for e in &estimates {
+        report.push_str(&format!(
+            "  {:<22} {:>14.6e}  {}\n",
+            e.name, e.value, e.method
+        ));
+    }
+    emit(a.output.as_deref(), &toml, &report, out)
+}
+
+/// Writes `toml` to `output` (`-`: standard output, with `report` on standard error) and
+/// `report` to `out`, or both to `out` when there is no output file.
+fn emit(
+    output: Option<&Path>,
+    toml: &str,
+    report: &str,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    match output {
+        Some(path) if path == Path::new("-") => {
+            // The section alone on stdout, so that it can be redirected or piped whole.
+            out.write_all(toml.as_bytes())?;
+            out.flush()?;
+            let _ = std::io::stderr().write_all(report.as_bytes());
+        }
+        Some(path) => {
+            // Write the file before printing, so a closed stdout cannot lose it.
+            write_file(path, toml.as_bytes()).map_err(crate::Error::from)?;
+            out.write_all(report.as_bytes())?;
+            writeln!(out, "\nwrote {}", path.display())?;
+        }
+        None => {
+            out.write_all(report.as_bytes())?;
+            write!(out, "\n{toml}")?;
+        }
+    }
+    Ok(())
 }
 
 fn damping(a: EstimateDampingArgs, out: &mut dyn Write) -> Result<(), CliError> {
@@ -70,26 +143,7 @@ fn damping(a: EstimateDampingArgs, out: &mut dyn Write) -> Result<(), CliError> 
         diagonal: a.diagonal,
     };
     let fit = fit_file(&a.table, &options).map_err(crate::Error::from)?;
-    let toml = fit.to_toml();
-    match a.output.as_deref() {
-        Some(path) if path == Path::new("-") => {
-            // The section alone on stdout, so that it can be redirected or piped whole.
-            out.write_all(toml.as_bytes())?;
-            out.flush()?;
-            let _ = std::io::stderr().write_all(fit.report().as_bytes());
-        }
-        Some(path) => {
-            // Write the file before printing, so a closed stdout cannot lose it.
-            write_file(path, toml.as_bytes()).map_err(crate::Error::from)?;
-            out.write_all(fit.report().as_bytes())?;
-            writeln!(out, "\nwrote {}", path.display())?;
-        }
-        None => {
-            out.write_all(fit.report().as_bytes())?;
-            write!(out, "\n{toml}")?;
-        }
-    }
-    Ok(())
+    emit(a.output.as_deref(), &fit.to_toml(), &fit.report(), out)
 }
 
 #[cfg(test)]

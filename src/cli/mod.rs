@@ -9,7 +9,7 @@ mod plot;
 mod progress;
 
 pub use animate::AnimateArgs;
-pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs};
+pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs, EstimateHullArgs};
 pub use plot::PlotArgs;
 
 use crate::Error;
@@ -48,11 +48,13 @@ pub enum Command {
     )]
     Check(CheckArgs),
     /// Estimate model parameters from data: `estimate damping CFD.csv` fits damping
-    /// coefficients to a CFD table and writes a `[damping]` section.
+    /// coefficients to a CFD table and writes a `[damping]` section; `estimate hull
+    /// GEOMETRY.toml` estimates a hull's derivatives from its shape and fins and writes a
+    /// `[hydrodynamic_derivatives]` section.
     ///
-    /// The CFD table format is in docs/cfd-table.md.
+    /// The CFD table format is in docs/cfd-table.md, the geometry file in docs/estimate.md.
     #[command(
-        after_help = "Example:\n  acutus estimate damping data/vehicles/acutus/cfd/damping.csv -o damping.toml"
+        after_help = "Examples:\n  acutus estimate damping data/vehicles/acutus/cfd/damping.csv -o damping.toml\n  acutus estimate hull data/geometry/remus100.toml -o hull.toml"
     )]
     Estimate(EstimateArgs),
     /// Draw the figures of a finished run: DIR/plots/CASE-FIGURE.png and .svg, from

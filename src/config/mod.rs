@@ -7,6 +7,7 @@ mod autopilot;
 mod derivatives;
 mod error;
 mod exact;
+mod geometry;
 mod hull_terms;
 mod matrix;
 mod scenario;
@@ -18,6 +19,7 @@ pub use actuators::{ControlSurfaceConfig, RotorConfig, ThrusterConfig, ThrusterK
 pub use autopilot::{AutopilotConfig, CascadeConfig, CommandMixerConfig, DirectConfig, PidConfig};
 pub use derivatives::AddedMassDerivative;
 pub use error::ConfigError;
+pub use geometry::{derivatives_toml, load_geometry, parse_geometry};
 pub use hull_terms::{CrossFlowDragConfig, CrossFlowPlane, DragCoefficientConfig, MAX_STRIPS};
 pub use matrix::SquareMatrix;
 pub(crate) use scenario::missing_section;

@@ -3,7 +3,8 @@
 //! with the constraint, without a panic, and without writing any output.
 //!
 //! Corpus layout: `v-*.toml` are vehicle files, checked with `acutus check FILE`; `s-*.toml`
-//! are scenario files, run with `acutus run FILE -o DIR`. Each starts with
+//! are scenario files, run with `acutus run FILE -o DIR`; `g-*.toml` are hull geometry files,
+//! run with `acutus estimate hull FILE -o DIR/hull.toml`. Each starts with
 //!
 //! ```text
 //! # expect: <a substring the error message must contain>
@@ -45,8 +46,9 @@ fn corpus() -> Vec<Case> {
         .map(|path| {
             let name = path.file_name().unwrap().to_string_lossy().into_owned();
             assert!(
-                name.starts_with("v-") || name.starts_with("s-"),
-                "{name}: corpus files must start with v- (vehicle) or s- (scenario)"
+                name.starts_with("v-") || name.starts_with("s-") || name.starts_with("g-"),
+                "{name}: corpus files must start with v- (vehicle), s- (scenario) or g- (hull \
+                 geometry)"
             );
             let text = std::fs::read_to_string(&path).unwrap();
             let mut lines = text.lines();
@@ -81,6 +83,11 @@ fn failures(case: &Case) -> Vec<String> {
     cmd.current_dir(root()).env_remove("RUST_BACKTRACE");
     if case.name.starts_with("v-") {
         cmd.arg("check").arg(&case.path);
+    } else if case.name.starts_with("g-") {
+        cmd.args(["estimate", "hull"])
+            .arg(&case.path)
+            .arg("-o")
+            .arg(out_dir.join("hull.toml"));
     } else {
         cmd.arg("run").arg(&case.path).arg("-o").arg(&out_dir);
     }
@@ -106,7 +113,11 @@ fn failures(case: &Case) -> Vec<String> {
     if out_dir.exists() {
         for e in std::fs::read_dir(&out_dir).unwrap() {
             let f = e.unwrap().file_name().to_string_lossy().into_owned();
-            if f.ends_with(".csv") || f == "summary.json" || f.contains(".partial") {
+            if f.ends_with(".csv")
+                || f.ends_with(".toml")
+                || f == "summary.json"
+                || f.contains(".partial")
+            {
                 problems.push(format!("output directory holds {f}"));
             }
         }
@@ -120,12 +131,12 @@ fn failures(case: &Case) -> Vec<String> {
 #[test]
 fn corpus_has_at_least_40_cases_of_both_kinds() {
     let cases = corpus();
-    let vehicles = cases.iter().filter(|c| c.name.starts_with("v-")).count();
-    let scenarios = cases.len() - vehicles;
+    let count = |prefix: &str| cases.iter().filter(|c| c.name.starts_with(prefix)).count();
+    let (vehicles, scenarios, geometries) = (count("v-"), count("s-"), count("g-"));
     assert!(cases.len() >= 40, "only {} cases", cases.len());
     assert!(
-        vehicles >= 10 && scenarios >= 10,
-        "{vehicles} v-, {scenarios} s-"
+        vehicles >= 10 && scenarios >= 10 && geometries >= 5,
+        "{vehicles} v-, {scenarios} s-, {geometries} g-"
     );
 }
 

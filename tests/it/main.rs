@@ -14,6 +14,7 @@ mod cli;
 mod derivatives;
 mod determinism;
 mod examples;
+mod hull_estimate;
 mod imo;
 mod in_memory;
 mod integrators;

@@ -1,13 +1,15 @@
 //! Coefficients of an axisymmetric hull with fins from its geometry, by the semi-empirical
 //! methods of the AUV literature (Prestero 2001, ch. 4, and the sources it draws on): the
-//! profile (`profile.rs`), Lamb's factors of the spheroid (`lamb.rs`) and the added mass
-//! (`added_mass.rs`).
+//! profile (`profile.rs`), Lamb's factors of the spheroid (`lamb.rs`), the added mass
+//! (`added_mass.rs`) and the drag and lift derivatives (`forces.rs`).
 
 mod added_mass;
+mod forces;
 mod lamb;
 mod profile;
 
 pub use added_mass::{AddedMassDerivatives, added_mass};
+pub use forces::{Estimate, FlowConditions, fin_lift_slope, force_derivatives};
 pub use lamb::KFactors;
 pub use profile::{Myring, Profile};
 
@@ -48,6 +50,56 @@ impl FinPair {
     pub fn root_x_m(&self) -> (f64, f64) {
         let half = 0.5 * self.chord_m();
         (self.x_m - half, self.x_m + half)
+    }
+}
+
+/// A hull's geometry and the water it moves in: what `acutus estimate hull` reads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HullGeometry {
+    /// Name, for the output's header.
+    pub name: String,
+    /// The profile on the body x axis.
+    pub profile: Profile,
+    /// The fin pairs.
+    pub fins: Vec<FinPair>,
+    /// Density, viscosity, speed and cross-flow drag coefficients.
+    pub flow: FlowConditions,
+}
+
+impl HullGeometry {
+    /// Every derivative the methods give: the added mass, then the drag and lift terms, each
+    /// with its SNAME name and method. `None` when the hull is shorter than 1.01 diameters
+    /// (no spheroid of its proportions).
+    pub fn estimate(&self) -> Option<Vec<Estimate>> {
+        let am = added_mass(&self.profile, &self.fins, self.flow.density_kg_m3)?;
+        let strip = "added mass: strip theory with the spheroid's 3-D factors, fins by Blevins";
+        let mut out: Vec<Estimate> = [
+            (
+                "X_udot",
+                am.x_udot,
+                "added mass: Lamb's k1 of the spheroid of L and d",
+            ),
+            ("Y_vdot", am.y_vdot, strip),
+            ("Z_wdot", am.z_wdot, strip),
+            (
+                "K_pdot",
+                am.k_pdot,
+                "added mass in roll: the fins (Blevins)",
+            ),
+            ("M_qdot", am.m_qdot, strip),
+            ("N_rdot", am.n_rdot, strip),
+            ("Y_rdot", am.y_rdot, strip),
+            ("Z_qdot", am.z_qdot, strip),
+        ]
+        .into_iter()
+        .map(|(name, value, method)| Estimate {
+            name: name.into(),
+            value,
+            method,
+        })
+        .collect();
+        out.extend(force_derivatives(&self.profile, &self.fins, &self.flow));
+        Some(out)
     }
 }
 

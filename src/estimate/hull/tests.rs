@@ -123,3 +123,85 @@ fn remus_added_mass_is_within_fifteen_per_cent_of_prestero() {
         "{am:?}"
     );
 }
+
+/// The estimate of `name`.
+fn value(est: &[Estimate], name: &str) -> f64 {
+    est.iter()
+        .find(|e| e.name == name)
+        .unwrap_or_else(|| panic!("{name} not estimated"))
+        .value
+}
+
+fn within(got: f64, want: f64, band: f64, what: &str) {
+    let off = got / want - 1.0;
+    assert!(
+        off.abs() < band,
+        "{what}: {got} vs {want} ({:+.1} %)",
+        100.0 * off
+    );
+}
+
+#[test]
+fn remus_forces_against_prestero() {
+    // Prestero 2001, tables 4.2 and 4.3 (his estimates), with ρ = 1030 kg/m³ as his.
+    let flow = FlowConditions {
+        density_kg_m3: 1030.0,
+        ..FlowConditions::default()
+    };
+    let fins = remus_fins();
+    let est = force_derivatives(&remus(), &fins, &flow);
+    // Within 15 %: the axial drag (+5.9 %: the ITTC line at 1.5 m/s and Hoerner's form factor
+    // where he takes c_d = 0.11 from his own sums), the cross-flow drag in sway and heave
+    // (+0.9 %) and in pitch and yaw (−10.2 %).
+    for (name, want) in [
+        ("X_u|u|", -1.62),
+        ("Y_v|v|", -131.0),
+        ("Z_w|w|", -131.0),
+        ("M_q|q|", -9.40),
+        ("N_r|r|", -9.40),
+    ] {
+        within(value(&est, name), want, 0.15, name);
+    }
+    // The fin lift slope: his c_Lα = 3.12 per rad (3.1165 here, the same formula).
+    let c_la = fin_lift_slope(fins[0].span_m, 6.65e-3);
+    within(c_la, 3.12, 0.002, "c_Lα");
+    // Outside the band, the fin constant: his Y_uuδr = 9.64 is 0.451 ρ c_Lα S, less than one
+    // fin's ½ ρ c_Lα S = 10.69; here both fins of a pair lift, ρ c_Lα S = 21.35. Every fin-lift
+    // term scales with it. With his constant in place of this one, the terms that add body and
+    // fin lift (and, where his table includes them, the added-mass parts that C_A(ν) holds here:
+    // N_uv's Munk moment −34.57, Y_ur's X_u̇ 0.93, N_ur's Y_ṙ 1.93) land within 15 % of his.
+    let k_here = 1030.0 * c_la * 6.65e-3;
+    assert!((value(&est, "Y_uu_delta_rudder") - k_here).abs() < 1e-9);
+    let scale = 9.64 / k_here;
+    let lift_body = -0.5 * 1030.0 * 0.191f64.powi(2) * 0.003 * (1.3327 / 0.191) * 180.0 / PI;
+    let fin_part = |name: &str, body: f64| body + (value(&est, name) - body) * scale;
+    let x_cp = 0.611 - 0.65 * 1.3327;
+    for (name, body, want) in [
+        ("Y_uv", lift_body, -28.6),
+        ("Z_uw", lift_body, -28.6),
+        ("N_uv", x_cp * lift_body, -24.0 + 34.57),
+        ("M_uw", -x_cp * lift_body, 24.0 - 34.57),
+        ("Y_ur", 0.0, 5.22 + 0.93),
+        ("Z_uq", 0.0, -5.22 - 0.93),
+        ("N_ur", 0.0, -2.00 - 1.93),
+        ("M_uq", 0.0, -2.00 - 1.93),
+        ("Y_uu_delta_rudder", 0.0, 9.64),
+        ("N_uu_delta_rudder", 0.0, -6.15),
+        ("Z_uu_delta_stern", 0.0, -9.64),
+        ("M_uu_delta_stern", 0.0, -6.15),
+    ] {
+        within(fin_part(name, body), want, 0.15, name);
+    }
+    // Outside the band, and not reproduced by his own formulas either (docs/estimate.md):
+    // M_w|w| = −N_v|v| (−4.44 here, his +3.18: his fin term enters with the sign opposite to
+    // the hull's), Y_r|r| = −Z_q|q| (3.07, his 0.632) and K_p|p| (−6.6e-3, his −1.3e-3). Their
+    // values here are pinned, so that a change of method shows.
+    for (name, here) in [
+        ("M_w|w|", -4.4427),
+        ("Y_r|r|", 3.0719),
+        ("K_p|p|", -0.006634),
+    ] {
+        within(value(&est, name), here, 1e-3, name);
+    }
+    assert_eq!(value(&est, "N_v|v|"), -value(&est, "M_w|w|"));
+}
