@@ -79,7 +79,7 @@ mod tests {
         ) {
             // On uniform and irregular grids, under both policies, at random points, at every
             // breakpoint and just either side of it, beyond both ends and at NaN and ±∞: the
-            // pair of columns 2 and 0 of a three-column table.
+            // pairs of columns (2, 0) and (1, 2) of a three-column table.
             let n = steps.len() + 1;
             let mut xs = vec![x0];
             for (k, d) in steps.iter().enumerate() {
@@ -91,14 +91,17 @@ mod tests {
             for ext in [Extrapolation::Clamp, Extrapolation::Linear] {
                 let t = Table::from_columns(Path::new("t"), "x", xs.clone(), columns.clone(), ext)
                     .unwrap();
-                let pair = t.pair(2, 0);
-                let near = xs.iter().flat_map(|&x| [x.next_down(), x, x.next_up()]);
-                let special = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1e300, 1e300, -0.0];
-                for q in queries.iter().copied().chain(near).chain(special) {
-                    let (a, b) = pair.eval(q);
-                    let bits = |v: f64| if v.is_nan() { u64::MAX } else { v.to_bits() };
-                    prop_assert_eq!(bits(a), bits(t.eval(2, q)), "{:?} at {}", ext, q);
-                    prop_assert_eq!(bits(b), bits(t.eval(0, q)), "{:?} at {}", ext, q);
+                for (ca, cb) in [(2, 0), (1, 2)] {
+                    let pair = t.pair(ca, cb);
+                    let near = xs.iter().flat_map(|&x| [x.next_down(), x, x.next_up()]);
+                    let special =
+                        [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1e300, 1e300, -0.0];
+                    for q in queries.iter().copied().chain(near).chain(special) {
+                        let (a, b) = pair.eval(q);
+                        let bits = |v: f64| if v.is_nan() { u64::MAX } else { v.to_bits() };
+                        prop_assert_eq!(bits(a), bits(t.eval(ca, q)), "{:?} at {}", ext, q);
+                        prop_assert_eq!(bits(b), bits(t.eval(cb, q)), "{:?} at {}", ext, q);
+                    }
                 }
             }
         }

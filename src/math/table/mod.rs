@@ -434,6 +434,30 @@ mod tests {
             "t: column x: the difference of neighbouring values, in SI units, must have a \
              finite reciprocal: row 2 has 1e-320 after 0"
         );
+        // A non-finite value is reported at its row, counted from 1.
+        assert!(
+            build(vec![0.0, 1.0, 2.0], vec![0.0, 1.0, f64::NAN]).contains("row 3"),
+            "{}",
+            build(vec![0.0, 1.0, 2.0], vec![0.0, 1.0, f64::NAN])
+        );
+    }
+
+    #[test]
+    fn a_table_keeps_its_x_name_and_each_column_s_range() {
+        // Two columns interleaved row by row in storage: each range is its own column's.
+        let t = Table::from_columns(
+            Path::new("t"),
+            "speed_m_s",
+            vec![0.0, 1.0, 2.0],
+            vec![
+                ("a".into(), vec![3.0, -1.0, 2.0]),
+                ("b".into(), vec![10.0, 20.0, 15.0]),
+            ],
+            Extrapolation::Clamp,
+        )
+        .unwrap();
+        assert_eq!(t.x_name(), "speed_m_s");
+        assert_eq!((t.range(0), t.range(1)), ((-1.0, 3.0), (10.0, 20.0)));
     }
 
     /// Finite values of every magnitude, with the extremes and near neighbours common enough
