@@ -272,6 +272,49 @@ mod tests {
     }
 
     #[test]
+    fn a_table_rotor_finds_the_speed_of_a_thrust_by_bisection() {
+        // T(ω) = 6.4e-5 ω² tabulated every 50 rad/s to 1000 rad/s (linear between points):
+        // the speed found gives the asked thrust back to the bisection's 1e-13 rad/s, and a
+        // thrust beyond the table's ends is held at the speed limits.
+        use crate::math::Extrapolation;
+        let speeds: Vec<f64> = (0..=20).map(|k| 50.0 * k as f64).collect();
+        let column = |k: f64| speeds.iter().map(|w| k * w * w).collect::<Vec<f64>>();
+        let table = |name: &str, k: f64| {
+            Box::new(
+                Table::from_columns(
+                    std::path::Path::new("t"),
+                    "speed_rad_s",
+                    speeds.clone(),
+                    vec![(name.into(), column(k))],
+                    Extrapolation::Clamp,
+                )
+                .unwrap(),
+            )
+        };
+        let r = Rotor::new(RotorParams {
+            name: "r".into(),
+            r_m: Vector3::new(0.2, 0.0, -0.05),
+            axis: Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0)),
+            spin: Spin::RightHanded,
+            curve: RotorCurve::Tables {
+                thrust: table("thrust_n", 6.4e-5),
+                torque: table("torque_n_m", 1.3e-6),
+            },
+            min_speed_rad_s: 100.0,
+            max_speed_rad_s: 900.0,
+            time_constant_s: 0.0,
+            inertia_kg_m2: 4e-4,
+        });
+        for t in [1.0, 7.3, 20.0, 51.0] {
+            let w = r.speed_for_thrust(t);
+            assert!((r.thrust_torque(w).0 - t).abs() < 1e-9, "T {t}: ω {w}");
+        }
+        assert!((r.speed_for_thrust(0.0) - 100.0).abs() < 1e-9);
+        assert!((r.speed_for_thrust(1e3) - 900.0).abs() < 1e-9);
+        assert_eq!(r.speed_limits_rad_s(), (100.0, 900.0));
+    }
+
+    #[test]
     fn thrust_lifts_and_offsets_give_moments() {
         let w = rotor(0.25, -0.3, 1.0).wrench(400.0);
         let t = 6.4e-5 * 160_000.0;

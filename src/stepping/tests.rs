@@ -6,7 +6,7 @@ use crate::integrator::Method;
 use crate::vehicle::{
     AUX_DIM, CONTROL_DIM, IDX_AUX, IDX_CONTROL, IDX_ROTOR, IDX_SURFACE, IDX_VEL, Medium,
 };
-use nalgebra::Vector6;
+use nalgebra::{Vector3, Vector6};
 use proptest::prelude::*;
 
 fn acutus() -> Vehicle {
@@ -250,6 +250,62 @@ fn moving_state(i: usize, states: &[(usize, f64)]) -> StateVector {
         x[k] = value;
     }
     x
+}
+
+#[test]
+fn blending_a_wholly_dry_vehicle_is_the_air_model() {
+    // High above the water σ = 0 and every rotor is in air: the blended derivative is the
+    // aerial one, rotors, their gyroscopic torque and the aerial drag included (the same terms
+    // in other orders: 1e-12), with the rotors running and with them stopped.
+    for (name, v) in [
+        ("shipped", acutus()),
+        ("instant rotors", acutus_with_instant_rotors()),
+    ] {
+        for (i, rotors_on) in [(0, true), (1, true), (2, false)] {
+            let mut u = Inputs {
+                medium: Medium::Air,
+                rotors_on,
+                ..Inputs::default()
+            };
+            for (k, w) in u.rotors_rad_s.iter_mut().enumerate().take(v.rotors().len()) {
+                *w = 300.0 + 40.0 * k as f64;
+            }
+            let mut x = moving_state(i, &[]);
+            x[2] = -20.0;
+            for k in 0..v.rotors().len() {
+                x[crate::vehicle::IDX_ROTOR + k] = 310.0 + 30.0 * k as f64;
+            }
+            assert_eq!(v.wetted(&x).fraction, 0.0, "{name}");
+            let air = v.derivative(&x, &u);
+            // In air, ν̇ is M_RB⁻¹ times the listed loads, and the rotors' load is their
+            // thrust and drag torque with the gyroscopic torque −ω × Σ h (Bouabdallah 2004).
+            let loads = v.loads(&x, &u);
+            let nu_dot = air.fixed_rows::<6>(IDX_VEL).into_owned();
+            let want = v.hull_in(Medium::Air).mass_matrix_inverse() * loads.total();
+            assert!((nu_dot - want).amax() <= 1e-12 * want.amax(), "{name} {i}");
+            let omega = Vector3::new(x[IDX_VEL + 3], x[IDX_VEL + 4], x[IDX_VEL + 5]);
+            let mut rotors = Vector6::zeros();
+            let mut h = Vector3::zeros();
+            for (k, r) in v.rotors().iter().enumerate().filter(|_| rotors_on) {
+                let speed = v.rotor_speed(k, &x, &u);
+                rotors += r.wrench(speed);
+                h += r.angular_momentum(speed);
+            }
+            let gyro = -omega.cross(&h);
+            rotors += Vector6::new(0.0, 0.0, 0.0, gyro.x, gyro.y, gyro.z);
+            assert!(
+                (loads.rotors - rotors).amax() <= 1e-12 * rotors.amax().max(1e-300),
+                "{name} {i}: {} vs {rotors}",
+                loads.rotors
+            );
+            u.medium = Medium::Blend;
+            let blend = v.derivative(&x, &u);
+            assert!(
+                (air - blend).amax() <= 1e-12 * air.amax(),
+                "{name} {i}: {air} vs {blend}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -394,4 +394,25 @@ mod tests {
         let drift = (top.kinetic_energy(&x) - e0).abs() / e0;
         assert!(drift < 1e-9, "relative energy drift {drift:e}");
     }
+
+    #[test]
+    fn a_vehicle_without_an_aerial_part_falls_freely_in_air() {
+        // The default air model is the rigid body with its weight alone: no buoyancy, added
+        // mass or drag. At rest in air the cylinder (2 N buoyant in water) accelerates down at
+        // g, and in water it rises.
+        let v = fixtures::buoyant_cylinder();
+        let x = fixtures::at_rest_at_depth(-3.0);
+        let air = Inputs {
+            medium: Medium::Air,
+            ..Inputs::default()
+        };
+        let g = v.environment().gravity_m_s2;
+        let dx = v.derivative(&x, &air);
+        assert!(
+            (dx[IDX_VEL + 2] - g).abs() < 1e-12,
+            "w' = {}",
+            dx[IDX_VEL + 2]
+        );
+        assert!(v.derivative(&x, &Inputs::default())[IDX_VEL + 2] < 0.0);
+    }
 }

@@ -248,6 +248,15 @@ fn check_prints_derived_quantities() {
     assert!(text.contains("W - B"), "{text}");
     // W = 98.1 N, B = 100.1 N.
     assert!(text.contains("W - B = -2.0000 N"), "{text}");
+    // Each fin with its area and its deflection limits (REMUS 100's rudder: two fins of
+    // 0.00665 m², ±15°).
+    let out = acutus(["check", "data/vehicles/remus100/vehicle.toml"]);
+    let text = stdout(&out);
+    assert!(
+        text.contains("control surface rudder (rudder): area 0.0133 m^2"),
+        "{text}"
+    );
+    assert!(text.contains("limits [-15.0, 15.0] deg"), "{text}");
 }
 
 #[test]
