@@ -272,6 +272,8 @@ fn blending_a_wholly_dry_vehicle_is_the_air_model() {
             }
             let mut x = moving_state(i, &[]);
             x[2] = -20.0;
+            // Roll and pitch rates across the rotors' axes, so that −ω × Σ h is not zero.
+            (x[IDX_VEL + 3], x[IDX_VEL + 4]) = (0.3, -0.2);
             for k in 0..v.rotors().len() {
                 x[crate::vehicle::IDX_ROTOR + k] = 310.0 + 30.0 * k as f64;
             }
