@@ -268,14 +268,15 @@ fn blending_a_wholly_dry_vehicle_is_the_air_model() {
                 ..Inputs::default()
             };
             for (k, w) in u.rotors_rad_s.iter_mut().enumerate().take(v.rotors().len()) {
-                *w = 300.0 + 40.0 * k as f64;
+                *w = 300.0 + 40.0 * (k * k) as f64;
             }
             let mut x = moving_state(i, &[]);
             x[2] = -20.0;
-            // Roll and pitch rates across the rotors' axes, so that −ω × Σ h is not zero.
+            // Roll and pitch rates across the rotors' axes, and speeds that the pairs of opposite
+            // spin do not cancel, so that −ω × Σ h is not zero.
             (x[IDX_VEL + 3], x[IDX_VEL + 4]) = (0.3, -0.2);
             for k in 0..v.rotors().len() {
-                x[crate::vehicle::IDX_ROTOR + k] = 310.0 + 30.0 * k as f64;
+                x[crate::vehicle::IDX_ROTOR + k] = 310.0 + 30.0 * (k * k) as f64;
             }
             assert_eq!(v.wetted(&x).fraction, 0.0, "{name}");
             let air = v.derivative(&x, &u);
