@@ -153,6 +153,67 @@ fn dopri5_ends_a_step_at_an_input_breakpoint_between_grid_points() {
     }
 }
 
+/// A surge force that jumps from 0 to `F` N at `t_b`, a breakpoint: `inputs` is the right
+/// limit (F from t_b on), `inputs_before` the left one (0 up to t_b).
+struct Jump {
+    t_b: f64,
+    force_n: f64,
+}
+
+impl Jump {
+    fn force(&self, on: bool) -> Inputs {
+        let mut u = Inputs::default();
+        u.wrench_b[0] = if on { self.force_n } else { 0.0 };
+        u
+    }
+}
+
+impl Driver for Jump {
+    fn inputs(&self, t: f64, _x: &StateVector) -> Inputs {
+        self.force(t >= self.t_b)
+    }
+    fn inputs_before(&self, t: f64, _x: &StateVector) -> Inputs {
+        self.force(t > self.t_b)
+    }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        (t < self.t_b).then_some(self.t_b)
+    }
+}
+
+#[test]
+fn dopri5_starts_again_with_the_right_limit_after_a_jump() {
+    // F jumps to 2 N at 1.005 s, between grid points: u = (F/X_u)(1 − e^{−(t − t_b)/τ}) after
+    // it. The step ends at the jump, and the next starts from the inputs just after it (k₁ of
+    // the right limit): every sample to 1e-10 m/s (the tolerance 1e-10 on u ≤ 0.18 m/s, and
+    // the dense output's error of the same size).
+    let (t_b, f) = (1.005, 2.0);
+    let vehicle = fixtures::surge_decay_body(10.0, 1.0, X_U);
+    for timing in [InputTiming::Stage, InputTiming::Held] {
+        let settings = RunSettings::new(0.01, 5.0)
+            .unwrap()
+            .with_integrator(dopri5(1e-10, 1e-12))
+            .with_input_timing(timing);
+        let mut obs = Surge::default();
+        let x0 = State::default().to_vector();
+        let mut jump = Jump { t_b, force_n: f };
+        let out = simulate(&vehicle, &settings, &x0, &mut jump, &mut obs).unwrap();
+        let exact = |t: f64| {
+            let s = (t - t_b).max(0.0);
+            f / X_U * (1.0 - (-s / TAU).exp())
+        };
+        let worst = obs
+            .0
+            .iter()
+            .map(|&(t, u)| (u - exact(t)).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst < 1e-10,
+            "{timing:?}: worst sample error {worst:e} m/s"
+        );
+        assert_eq!(out.steps, 500);
+    }
+}
+
 #[test]
 fn dopri5_matches_rk4_at_a_small_step_on_the_peers_turning_circle() {
     // Fossen's REMUS 100 turning at 15° rudder: 300 s of a coupled 6-DOF model with its
