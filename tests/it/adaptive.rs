@@ -53,8 +53,9 @@ fn ramp_response(t: f64, t_b: f64, k: f64) -> f64 {
     k / X_U * (s - TAU + TAU * (-s / TAU).exp())
 }
 
-fn run_surge(
-    schedule: &mut Schedule,
+/// A 5 s run of the surge-decay body from rest under `driver`, sampled every 0.01 s.
+fn run_surge<D: Driver>(
+    driver: &mut D,
     timing: InputTiming,
     integrator: Integrator,
 ) -> (Surge, acutus::scenario::RunOutcome) {
@@ -65,7 +66,7 @@ fn run_surge(
         .with_input_timing(timing);
     let mut obs = Surge::default();
     let x0 = State::default().to_vector();
-    let out = simulate(&vehicle, &settings, &x0, schedule, &mut obs).unwrap();
+    let out = simulate(&vehicle, &settings, &x0, driver, &mut obs).unwrap();
     (obs, out)
 }
 
@@ -187,16 +188,9 @@ fn dopri5_starts_again_with_the_right_limit_after_a_jump() {
     // the right limit): every sample to 1e-10 m/s (the tolerance 1e-10 on u ≤ 0.18 m/s, and
     // the dense output's error of the same size).
     let (t_b, f) = (1.005, 2.0);
-    let vehicle = fixtures::surge_decay_body(10.0, 1.0, X_U);
     for timing in [InputTiming::Stage, InputTiming::Held] {
-        let settings = RunSettings::new(0.01, 5.0)
-            .unwrap()
-            .with_integrator(dopri5(1e-10, 1e-12))
-            .with_input_timing(timing);
-        let mut obs = Surge::default();
-        let x0 = State::default().to_vector();
         let mut jump = Jump { t_b, force_n: f };
-        let out = simulate(&vehicle, &settings, &x0, &mut jump, &mut obs).unwrap();
+        let (obs, out) = run_surge(&mut jump, timing, dopri5(1e-10, 1e-12));
         let exact = |t: f64| {
             let s = (t - t_b).max(0.0);
             f / X_U * (1.0 - (-s / TAU).exp())
