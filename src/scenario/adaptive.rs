@@ -11,6 +11,9 @@
 //!   derivative jumps: where the inputs read at a grid point or breakpoint differ from those
 //!   just before it (held inputs, or a mode the discrete logic switched), and after an event. No
 //!   step crosses an input breakpoint ([`Driver::next_breakpoint`]), so none straddles a jump.
+//!   A breakpoint within [`EVENT_TOLERANCE_S`] of a grid point, before or after it, is taken as
+//!   the grid point, and one within it after another breakpoint or an event as at that time
+//!   ([`settle`]): no step is shorter than the tolerance, and no jump is skipped.
 //!   After a grid point where the inputs changed, the next step ends at the next grid point at
 //!   the latest: inputs that change at every sample (a controller's) would otherwise make each
 //!   step run past the grid point only to be cut back there.
@@ -36,17 +39,19 @@ pub(super) struct AdaptiveRun<'a> {
 }
 
 /// The derivative the solver sees: the vehicle's, with the inputs held since the last grid
-/// point or breakpoint, or read at each stage (their left limit after the step's start, so
-/// that a switch at the step's end belongs to the next step, as in `runner.rs`). Staged inputs
-/// are read no later than `inputs_until`: a breakpoint just before the grid point the step
-/// ends at (taken as that point) switches the inputs at the step's end, not inside it.
+/// point or breakpoint, or read at each stage. Staged inputs are read at `from` for the step's
+/// first stage (its start, or a breakpoint within [`EVENT_TOLERANCE_S`] after it, which counts
+/// as at the start), and as their left limit after it (so that a switch at the step's end
+/// belongs to the next step, as in `runner.rs`), no later than `until`: a breakpoint just
+/// before the grid point the step ends at (taken as that point) switches the inputs at the
+/// step's end, not inside it.
 struct Rhs<'s, 'v, D> {
     stepper: &'s mut Stepper<'v>,
     driver: &'s D,
     timing: InputTiming,
     held: &'s Inputs,
-    t_start: f64,
-    inputs_until: f64,
+    from: f64,
+    until: f64,
 }
 
 impl<D: Driver> Rhs<'_, '_, D> {
@@ -54,15 +59,29 @@ impl<D: Driver> Rhs<'_, '_, D> {
         match self.timing {
             InputTiming::Held => self.stepper.derivative(x, self.held),
             InputTiming::Stage => {
-                let u = if t > self.t_start {
-                    self.driver.inputs_before(t.min(self.inputs_until), x)
+                let u = if t <= self.from {
+                    self.driver.inputs(self.from, x)
                 } else {
-                    self.driver.inputs(t, x)
+                    self.driver.inputs_before(t.min(self.until), x)
                 };
                 self.stepper.derivative(x, &u)
             }
         }
     }
+}
+
+/// Where the inputs "at `t`" are read: `t`, or the last of the breakpoints that follow it
+/// within [`EVENT_TOLERANCE_S`] each, which count as at `t` (a schedule's time that the grid's
+/// t₀ + k·h misses by a rounding, on either side).
+fn settle<D: Driver>(driver: &D, t: f64) -> f64 {
+    let mut s = t;
+    while let Some(tb) = driver.next_breakpoint(s) {
+        if tb <= s || tb > s + EVENT_TOLERANCE_S {
+            break;
+        }
+        s = tb;
+    }
+    s
 }
 
 /// The inputs just before `t`: those the last step used.
@@ -79,41 +98,38 @@ fn left_inputs<D: Driver>(
     }
 }
 
-/// The end of the next step at the latest: the run's end, the first breakpoint after `t_start`,
-/// and the next grid point when `to_grid`; whether it is a breakpoint; and the breakpoint's own
-/// time (∞ when the end is not one). A breakpoint within [`EVENT_TOLERANCE_S`] of a grid point
-/// is taken as the grid point, as the fixed-step runner does.
+/// The end of the next step at the latest: the run's end, the first breakpoint after the
+/// step's start `from` (settled: [`settle`]), and the next grid point when `to_grid`; whether
+/// it is a breakpoint; and the time staged inputs are read until (∞, or a breakpoint just
+/// before the grid point the step ends at). A breakpoint within [`EVENT_TOLERANCE_S`] of a grid
+/// point, before or after it, is taken as the grid point: the step ends there, and the inputs
+/// read there are those after the breakpoint. (The fixed-step runner takes one just after a
+/// grid point as a sub-step of that length with the inputs before it: the two differ by the
+/// inputs' jump over at most 1e-10 s.)
 fn step_limit<D: Driver>(
     settings: &RunSettings,
     driver: &D,
-    t_start: f64,
+    (t_start, from): (f64, f64),
     to_grid: bool,
 ) -> (f64, bool, f64) {
     let n = settings.steps();
     let t_final = settings.time(n);
-    let snap = |tb: f64| {
+    let (mut limit, mut breakpoint, mut until) = (t_final, false, f64::INFINITY);
+    if let Some(tb) = driver.next_breakpoint(from)
+        && tb > from
+        && tb < t_final - EVENT_TOLERANCE_S
+    {
         let j = ((tb - settings.time(0)) / settings.dt_s())
             .round()
             .clamp(0.0, n as f64) as u64;
         let g = settings.time(j);
-        if (g - tb).abs() <= EVENT_TOLERANCE_S {
-            g
+        (limit, breakpoint, until) = if (g - tb).abs() > EVENT_TOLERANCE_S {
+            (tb, true, f64::INFINITY)
+        } else if tb < g {
+            (g, true, tb)
         } else {
-            tb
-        }
-    };
-    let (mut limit, mut breakpoint, mut until) = (t_final, false, f64::INFINITY);
-    let mut t = t_start;
-    while let Some(tb) = driver.next_breakpoint(t) {
-        if tb <= t || tb >= t_final - EVENT_TOLERANCE_S {
-            break;
-        }
-        let tb_snapped = snap(tb);
-        if tb_snapped > t_start + EVENT_TOLERANCE_S {
-            (limit, breakpoint, until) = (tb_snapped, true, tb);
-            break;
-        }
-        t = tb;
+            (g, true, f64::INFINITY)
+        };
     }
     if to_grid {
         // The grid point after t_start (t_start is on the grid after a restart there).
@@ -176,15 +192,16 @@ pub(super) fn simulate<D: Driver, O: Observer>(
         last_state: Box::new(*x),
         tolerances: run.tolerances,
     };
-    let mut held = driver.inputs(t0, &x);
+    let from0 = settle(driver, t0);
+    let mut held = driver.inputs(from0, &x);
     let mut solver = {
         let mut rhs = Rhs {
             stepper: &mut stepper,
             driver,
             timing,
             held: &held,
-            t_start: t0,
-            inputs_until: f64::INFINITY,
+            from: from0,
+            until: f64::INFINITY,
         };
         Dopri5::new(t0, x, run.tolerances, settings.duration_s(), |t, xs| {
             rhs.eval(t, xs)
@@ -196,15 +213,16 @@ pub(super) fn simulate<D: Driver, O: Observer>(
     let mut to_grid = false;
     loop {
         let (t_start, x_start) = (solver.t(), *solver.x());
-        let (limit, at_breakpoint, inputs_until) = step_limit(settings, driver, t_start, to_grid);
+        let from = settle(driver, t_start);
+        let (limit, at_breakpoint, until) = step_limit(settings, driver, (t_start, from), to_grid);
         let dense = {
             let mut rhs = Rhs {
                 stepper: &mut stepper,
                 driver,
                 timing,
                 held: &held,
-                t_start,
-                inputs_until,
+                from,
+                until,
             };
             solver.step(limit, |t, xs| rhs.eval(t, xs))
         }
@@ -234,7 +252,7 @@ pub(super) fn simulate<D: Driver, O: Observer>(
                     return Ok(outcome(StopReason::Requested, te, xe, k + 1, &solver));
                 }
                 if !(on_grid && tp - te <= EVENT_TOLERANCE_S) {
-                    held = driver.inputs(te, &xe);
+                    held = driver.inputs(settle(driver, te), &xe);
                     restart = Some((te, xe));
                     break;
                 }
@@ -247,8 +265,8 @@ pub(super) fn simulate<D: Driver, O: Observer>(
                 // breakpoints only.
                 break;
             }
-            // What the step used at its end: staged inputs no later than `inputs_until`.
-            let left = left_inputs(driver, timing, &held, tp.min(inputs_until), &xp);
+            // What the step used at its end: staged inputs no later than `until`.
+            let left = left_inputs(driver, timing, &held, tp.min(until), &xp);
             if on_grid {
                 let flow = driver.after_step(tp, &xp);
                 k += 1;
@@ -264,7 +282,7 @@ pub(super) fn simulate<D: Driver, O: Observer>(
                     return Ok(outcome(reason, tp, xp, k, &solver));
                 }
             }
-            let right = driver.inputs(tp, &xp);
+            let right = driver.inputs(settle(driver, tp), &xp);
             let changed = !same_bits(&left, &right);
             if on_grid {
                 to_grid = changed;
@@ -284,8 +302,8 @@ pub(super) fn simulate<D: Driver, O: Observer>(
                 driver,
                 timing,
                 held: &held,
-                t_start: t,
-                inputs_until: f64::INFINITY,
+                from: settle(driver, t),
+                until: f64::INFINITY,
             };
             solver
                 .restart(t, xr, |ts, xs| rhs.eval(ts, xs))

@@ -423,34 +423,48 @@ fn every_shipped_scenario_runs_with_dopri5_on_the_same_grid_as_with_its_own_meth
 }
 
 #[test]
-fn a_breakpoint_just_before_a_grid_point_costs_what_one_on_it_costs() {
-    // A breakpoint within 1e-10 s of a grid point is taken as the grid point (as the fixed-step
-    // runner takes it), the common case of a schedule time that the grid's t0 + k h misses by a
-    // rounding. The step ends at the grid point, its staged inputs switch there and not inside
-    // it, and the solver starts again with k₁ of the right limit: the run costs what the jump on
-    // the grid point costs, to the step. (Staged inputs that switched 3e-11 s before the step's
-    // end, inside it, cost 77 more accepted steps and 32 more rejected ones; a restart's k₁ of
-    // the left limit, 9 and 17.) A piecewise constant force is the same computation held or
-    // staged. The
-    // three rejected steps are the first step after the restart at the jump, which starts
-    // from the step size before it.
-    let stats = |t_b: f64, timing: InputTiming| {
+fn a_breakpoint_within_1e_10_s_of_a_grid_point_costs_and_gives_what_one_on_it_does() {
+    // A breakpoint within 1e-10 s of a grid point, before or after it, is taken as the grid
+    // point (the common case of a schedule time that the grid's t0 + k h misses by a rounding,
+    // down to one ulp). The step ends at the grid point, its staged inputs switch there and
+    // not inside it, and the solver starts again with k₁ of the right limit: the run costs
+    // what the jump on the grid point costs, to the step, and its samples are the same to the
+    // force's jump over 3e-11 s (2 N × 3e-11 s / 11 kg = 5e-12 m/s). Before, staged inputs
+    // that switched 3e-11 s before the step's end, inside it, cost 77 more accepted steps and
+    // 32 more rejected ones; a breakpoint 3e-11 s after the grid point, held, was skipped and
+    // the jump came one grid interval late (samples 1.8e-3 m/s off), and staged it cost 20
+    // more rejected steps. A piecewise constant force is the same computation held or
+    // staged. The three rejected steps are the first step after the restart at the jump,
+    // which starts from the step size before it.
+    let run = |t_b: f64, timing: InputTiming| {
         let mut jump = Jump { t_b, force_n: 2.0 };
-        run_surge(&mut jump, timing, dopri5(1e-10, 1e-12))
-            .1
-            .adaptive
-            .unwrap()
+        let (obs, out) = run_surge(&mut jump, timing, dopri5(1e-10, 1e-12));
+        (obs.0, out.adaptive.unwrap())
     };
-    for t_b in [1.005, 1.0, 1.0 - 3e-11] {
+    let one_ulp = [
+        f64::from_bits(1.0f64.to_bits() - 1),
+        f64::from_bits(1.0f64.to_bits() + 1),
+    ];
+    let near = [1.0 - 3e-11, 1.0 + 3e-11, one_ulp[0], one_ulp[1]];
+    for t_b in [1.005, 1.0].into_iter().chain(near) {
         assert_eq!(
-            stats(t_b, InputTiming::Stage),
-            stats(t_b, InputTiming::Held),
+            run(t_b, InputTiming::Stage).1,
+            run(t_b, InputTiming::Held).1,
             "{t_b}"
         );
     }
     for timing in [InputTiming::Stage, InputTiming::Held] {
-        let on = stats(1.0, timing);
-        assert_eq!(stats(1.0 - 3e-11, timing), on, "{timing:?}");
-        assert!(on.rejected <= 3, "{on:?}");
+        let (on, on_stats) = run(1.0, timing);
+        assert!(on_stats.rejected <= 3, "{on_stats:?}");
+        for t_b in near {
+            let (samples, stats) = run(t_b, timing);
+            assert_eq!(stats, on_stats, "{t_b} {timing:?}");
+            let worst = samples
+                .iter()
+                .zip(&on)
+                .map(|(a, b)| (a.1 - b.1).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-11, "{t_b} {timing:?}: {worst:e} m/s");
+        }
     }
 }
