@@ -59,8 +59,20 @@ fn run_surge<D: Driver>(
     timing: InputTiming,
     integrator: Integrator,
 ) -> (Surge, acutus::scenario::RunOutcome) {
+    run_surge_from(0.0, driver, timing, integrator)
+}
+
+/// [`run_surge`] with the clock starting at `t0_s`.
+fn run_surge_from<D: Driver>(
+    t0_s: f64,
+    driver: &mut D,
+    timing: InputTiming,
+    integrator: Integrator,
+) -> (Surge, acutus::scenario::RunOutcome) {
     let vehicle = fixtures::surge_decay_body(10.0, 1.0, X_U);
     let settings = RunSettings::new(0.01, 5.0)
+        .unwrap()
+        .with_start_time_s(t0_s)
         .unwrap()
         .with_integrator(integrator)
         .with_input_timing(timing);
@@ -466,5 +478,102 @@ fn a_breakpoint_within_1e_10_s_of_a_grid_point_costs_and_gives_what_one_on_it_do
                 .fold(0.0, f64::max);
             assert!(worst < 1e-11, "{t_b} {timing:?}: {worst:e} m/s");
         }
+    }
+}
+
+#[test]
+fn a_dopri5_run_whose_clock_starts_at_100_s_is_the_run_from_0_s_shifted() {
+    // The grid, the breakpoints' snap to it and the next grid point after a restart are
+    // counted from the start time t0, not from 0: the same runs with the clock at 100 s give
+    // the same samples, to the rounding of the times (1.4e-14 s at 100 s, times a force slope
+    // of 0.2 N/s over 11 kg: far below 1e-12 m/s), and the same counts. A jump 3e-11 s after a
+    // grid point (snapped to it), a kink between grid points, and a ramp held at every grid
+    // point (each step ending at the next grid point).
+    let integrator = dopri5(1e-10, 1e-12);
+    let compare = |a: (Surge, acutus::scenario::RunOutcome),
+                   b: (Surge, acutus::scenario::RunOutcome),
+                   what: &str| {
+        assert_eq!(a.0.0.len(), b.0.0.len(), "{what}");
+        for (j, (sa, sb)) in a.0.0.iter().zip(&b.0.0).enumerate() {
+            assert!(
+                (sb.0 - sa.0 - 100.0).abs() < 1e-12,
+                "{what}: sample {j} at {}",
+                sb.0
+            );
+            assert!(
+                (sa.1 - sb.1).abs() < 1e-12,
+                "{what}: sample {j}: {} {}",
+                sa.1,
+                sb.1
+            );
+        }
+        assert_eq!(a.1.adaptive, b.1.adaptive, "{what}");
+        assert_eq!(a.1.steps, b.1.steps, "{what}");
+    };
+    for timing in [InputTiming::Stage, InputTiming::Held] {
+        let jump = |t0: f64| {
+            let mut d = Jump {
+                t_b: t0 + 1.0 + 3e-11,
+                force_n: 2.0,
+            };
+            run_surge_from(t0, &mut d, timing, integrator)
+        };
+        compare(jump(0.0), jump(100.0), &format!("jump {timing:?}"));
+        let kink = |t0: f64| {
+            let f = PiecewiseLinear::new(
+                vec![t0, t0 + 1.005, t0 + 100.0],
+                vec![
+                    Vector6::zeros(),
+                    Vector6::zeros(),
+                    Vector6::new(2.0 * 98.995, 0.0, 0.0, 0.0, 0.0, 0.0),
+                ],
+            );
+            let mut d = Schedule::new(WrenchFrame::Body, Some(f));
+            run_surge_from(t0, &mut d, timing, integrator)
+        };
+        compare(kink(0.0), kink(100.0), &format!("kink {timing:?}"));
+        let ramp_and_jump = |t0: f64| {
+            let mut d = RampAndJump {
+                t0,
+                jump: Jump {
+                    t_b: t0 + 1.0 - 3e-11,
+                    force_n: 2.0,
+                },
+            };
+            run_surge_from(t0, &mut d, timing, integrator)
+        };
+        let (a, b) = (ramp_and_jump(0.0), ramp_and_jump(100.0));
+        // Held, the ramp changes at every grid point and each step ends at the next one; the
+        // jump just before a grid point, taken as it, costs no step of its own.
+        if timing == InputTiming::Held {
+            let stats = a.1.adaptive.unwrap();
+            assert_eq!(
+                stats.evaluations,
+                2 + 6 * (stats.accepted + stats.rejected) + 499
+            );
+        }
+        compare(a, b, &format!("ramp and jump {timing:?}"));
+    }
+}
+
+/// A ramp 0.2 (t − t0) N plus a [`Jump`].
+struct RampAndJump {
+    t0: f64,
+    jump: Jump,
+}
+
+impl Driver for RampAndJump {
+    fn inputs(&self, t: f64, x: &StateVector) -> Inputs {
+        let mut u = self.jump.inputs(t, x);
+        u.wrench_b[0] += 0.2 * (t - self.t0);
+        u
+    }
+    fn inputs_before(&self, t: f64, x: &StateVector) -> Inputs {
+        let mut u = self.jump.inputs_before(t, x);
+        u.wrench_b[0] += 0.2 * (t - self.t0);
+        u
+    }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.jump.next_breakpoint(t)
     }
 }
