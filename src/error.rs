@@ -1,10 +1,12 @@
 //! The crate's error type, joining one enum per layer: a table's values ([`TableError`], math),
 //! hull terms that make no hull ([`HullError`], vehicle), an actuator name the vehicle does not
 //! have ([`UnknownActuator`], vehicle), a CFD table and its fit ([`EstimateError`], estimate),
-//! the input files ([`ConfigError`], config), a simulation ([`SimError`] and [`RunError`],
-//! scenario) and the results ([`OutputError`], output). Each converts into [`Error`] with
-//! `From`, so `?` works on any of them in a function returning [`Result`].
+//! a trim ([`AnalysisError`], analysis), the input files ([`ConfigError`], config), a
+//! simulation ([`SimError`] and [`RunError`], scenario) and the results ([`OutputError`],
+//! output). Each converts into [`Error`] with `From`, so `?` works on any of them in a function
+//! returning [`Result`].
 
+use crate::analysis::AnalysisError;
 use crate::config::ConfigError;
 use crate::estimate::EstimateError;
 use crate::math::TableError;
@@ -72,6 +74,10 @@ pub enum Error {
     /// An actuator looked up by a name the vehicle does not have.
     #[error(transparent)]
     Actuator(#[from] UnknownActuator),
+    /// A trim or linearisation could not be found (`acutus trim`): exit code 1, or 2 for an
+    /// option out of range.
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
 }
 
 impl From<RunError> for Error {
@@ -90,6 +96,13 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Sim(_) => 1,
+            Error::Analysis(e) => {
+                if e.is_bad_input() {
+                    2
+                } else {
+                    1
+                }
+            }
             Error::Config(_)
             | Error::Table(_)
             | Error::Hull(_)
@@ -113,6 +126,7 @@ const _: () = {
     send_sync::<TableError>();
     send_sync::<HullError>();
     send_sync::<EstimateError>();
+    send_sync::<AnalysisError>();
     send_sync::<SimError>();
     send_sync::<RunError>();
     send_sync::<OutputError>();

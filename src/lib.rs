@@ -96,6 +96,7 @@
 #![warn(missing_docs)]
 
 pub mod actuators;
+pub mod analysis;
 pub mod cli;
 pub mod config;
 pub mod control;

@@ -7,10 +7,12 @@ mod estimate;
 mod list;
 mod plot;
 mod progress;
+mod trim;
 
 pub use animate::AnimateArgs;
 pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs, EstimateHullArgs};
 pub use plot::PlotArgs;
+pub use trim::TrimArgs;
 
 use crate::Error;
 use crate::config::Overrides;
@@ -82,6 +84,15 @@ pub enum Command {
         after_help = "Examples:\n  acutus reproduce -o out/reproduce\n  acutus reproduce --quiet"
     )]
     Reproduce(ReproduceArgs),
+    /// Find a vehicle's steady cruise under water (or its hover in air): the velocities, roll,
+    /// pitch and one deflection per surface kind (and the thrust, with --speed) where the
+    /// derivative vanishes, by Levenberg-Marquardt. Prints the residual, the state and the
+    /// controls, and the `[initial]` block of a scenario that starts from it
+    /// (`[initial.trim]`, solved again when the scenario loads).
+    #[command(
+        after_help = "Examples:\n  acutus trim data/vehicles/acutus/vehicle.toml --thruster-v 12\n  acutus trim data/vehicles/acutus/vehicle.toml --speed 1.2 --depth-rate 0.1\n  acutus trim data/vehicles/remus100/vehicle.toml --speed 1.5 --turn-rate 5 --json\n  acutus trim data/vehicles/acutus/vehicle.toml --hover --altitude 2\n\nExit codes: 0 success, 1 no trim found (residual or a control at its limit), 2 bad input."
+    )]
+    Trim(TrimArgs),
     /// List the shipped vehicles and scenarios (from ./data, else the crate's data directory).
     #[command(after_help = "Example:\n  acutus list")]
     List(ListArgs),
@@ -263,6 +274,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Plot(a) => plot::plot(a, out),
         Command::Animate(a) => animate::animate(a, out),
         Command::List(a) => list::list(a.dir, out),
+        Command::Trim(a) => trim::trim(a, out),
         Command::Reproduce(a) => {
             let data = a.data.unwrap_or_else(list::default_data_dir);
             let dir = a.output.unwrap_or_else(|| PathBuf::from("out/reproduce"));

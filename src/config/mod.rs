@@ -29,9 +29,9 @@ pub use scenario::{
     HoverScenarioConfig, InitialConfig, InputTiming, IntegratorName, Interpolation, OutputConfig,
     Overrides, PhaseConfig, PhaseKindConfig, PitchConfig, PitchScenarioConfig, Reversal,
     ScenarioConfig, ScenarioKind, ScheduleConfig, ScheduleScenarioConfig, SignalConfig,
-    SurfacePhaseConfig, TransitionScenarioConfig, TurningCircleConfig, TurningCircleScenarioConfig,
-    UnderwaterPhaseConfig, UntilConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
-    ZigzagScenarioConfig,
+    SurfacePhaseConfig, TransitionScenarioConfig, TrimConfig, TurningCircleConfig,
+    TurningCircleScenarioConfig, UnderwaterPhaseConfig, UntilConfig, WrenchFrame,
+    WrenchPointConfig, ZigzagConfig, ZigzagScenarioConfig,
 };
 pub use source::{MAX_ARRAY_ITEMS, MAX_TABLE_BYTES, MAX_TOML_BYTES, Source};
 pub use table_file::{XColumn, load_table, read_table};

@@ -22,8 +22,8 @@ mod sections;
 pub use sections::{
     ArmsConfig, FlightConfig, FlightPhaseConfig, HoverConfig, InitialConfig, Interpolation,
     OutputConfig, PhaseConfig, PhaseKindConfig, PitchConfig, Reversal, ScheduleConfig,
-    SignalConfig, SurfacePhaseConfig, TurningCircleConfig, UnderwaterPhaseConfig, UntilConfig,
-    WrenchFrame, WrenchPointConfig, ZigzagConfig,
+    SignalConfig, SurfacePhaseConfig, TrimConfig, TurningCircleConfig, UnderwaterPhaseConfig,
+    UntilConfig, WrenchFrame, WrenchPointConfig, ZigzagConfig,
 };
 
 /// The kind of scenario (`kind = "schedule"`); each kind reads its own section.

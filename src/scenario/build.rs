@@ -6,6 +6,7 @@
 
 mod inputs;
 mod transition;
+pub(super) mod trim;
 
 use super::flight::Flight;
 use super::manoeuvre::{SurfaceMask, TurningCircle, Zigzag};
@@ -83,7 +84,7 @@ fn from_config(
         euler,
         initial: &initial,
     };
-    let cases = match cfg {
+    let mut cases = match cfg {
         ScenarioConfig::Schedule(c) => schedule(&ctx, &c.schedule)?,
         ScenarioConfig::Zigzag(c) => zigzag(&ctx, &c.zigzag)?,
         ScenarioConfig::TurningCircle(c) => turning_circle(&ctx, &c.turning_circle)?,
@@ -92,6 +93,17 @@ fn from_config(
         ScenarioConfig::Flight(c) => flight(&ctx, &c.flight)?,
         ScenarioConfig::Transition(c) => transition::transition(&ctx, c)?,
     };
+    if let Some(t) = &common.initial.trim {
+        let req = trim::TrimRequest {
+            src,
+            common,
+            kind: cfg.kind(),
+            vehicle: file.vehicle(),
+            t0_s: settings.start_time_s(),
+            trim: t,
+        };
+        trim::apply(&req, &mut initial, &mut cases)?;
+    }
     Ok(Scenario {
         name,
         kind: cfg.kind(),

@@ -110,6 +110,11 @@ impl Zigzag {
         }
     }
 
+    /// The commands of the actuators the zigzag does not drive.
+    pub(super) fn base_mut(&mut self) -> &mut ActuatorSchedule {
+        &mut self.base
+    }
+
     /// Sets the vehicle's overall length L, m, which the IMO criteria scale with (`None`: no
     /// criteria table).
     pub fn with_length_m(mut self, length_m: Option<f64>) -> Self {
@@ -349,6 +354,11 @@ impl TurningCircle {
             track,
             criteria: (None, imo::TURNING_RUDDER_DEG),
         }
+    }
+
+    /// The commands of the actuators the turn does not drive.
+    pub(super) fn base_mut(&mut self) -> &mut ActuatorSchedule {
+        &mut self.base
     }
 
     /// Sets what the IMO criteria need: the vehicle's overall length L, m (`None`: no criteria

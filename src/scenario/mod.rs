@@ -94,6 +94,19 @@ pub enum Plan {
     Transition(Box<Transition>),
 }
 
+impl Plan {
+    /// The open-loop commands under the plan's own logic, where it has them (not a flight's
+    /// autopilot or a transition's phases).
+    pub(crate) fn base_mut(&mut self) -> Option<&mut schedule::ActuatorSchedule> {
+        match self {
+            Plan::Schedule(s) => Some(s.actuators_mut()),
+            Plan::Zigzag(z) => Some(z.base_mut()),
+            Plan::TurningCircle(t) => Some(t.base_mut()),
+            Plan::Flight(_) | Plan::Transition(_) => None,
+        }
+    }
+}
+
 /// A validated scenario, ready to run: built only by validating a file
 /// ([`Scenario::load`], [`Scenario::from_source`], [`Scenario::from_source_with_vehicle`]), and
 /// changed afterwards only in ways no check depends on.

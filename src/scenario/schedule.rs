@@ -74,6 +74,16 @@ impl ActuatorSchedule {
         self.thrusters_v[k] = Some(s);
     }
 
+    /// Gives every surface among the first `commands.len()` that has no signal the constant
+    /// command `commands[k]` (rad): the trimmed deflections under a manoeuvre's own signals.
+    pub fn fill_surfaces(&mut self, commands: &[f64]) {
+        for (slot, &c) in self.surfaces_rad.iter_mut().zip(commands) {
+            if slot.is_none() {
+                *slot = Some(Signal::Constant(c));
+            }
+        }
+    }
+
     /// Writes the commands at time `t` into `inputs` (unscheduled actuators stay at zero).
     #[inline]
     pub fn apply(&self, t: f64, inputs: &mut Inputs) {
@@ -134,6 +144,11 @@ impl Schedule {
     pub fn with_actuators(mut self, actuators: ActuatorSchedule) -> Self {
         self.actuators = actuators;
         self
+    }
+
+    /// The actuator commands.
+    pub(super) fn actuators_mut(&mut self) -> &mut ActuatorSchedule {
+        &mut self.actuators
     }
 
     /// The wrench at `t` in the schedule's frame.

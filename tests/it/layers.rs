@@ -25,6 +25,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("stepping", 3),
     ("control", 4),
     ("estimate", 5),
+    ("analysis", 5),
     ("config", 6),
     ("output", 7),
     ("scenario", 8),

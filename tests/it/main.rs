@@ -27,6 +27,7 @@ mod plots;
 mod remus100;
 mod reproduction;
 mod transition;
+mod trim;
 mod validation;
 mod vehicles;
 mod writer;

@@ -245,6 +245,22 @@ pub struct InitialConfig {
     /// Body angular velocity [p, q, r], rad/s.
     #[serde(default, deserialize_with = "crate::config::exact::array")]
     pub angular_velocity_rad_s: [f64; 3],
+    /// `[initial.trim]`: start from the steady cruise the trim solver finds at the initial
+    /// position and heading, with the scenario's thrust at t0 (the velocities, roll, pitch and
+    /// the surfaces no signal drives are solved for).
+    pub trim: Option<TrimConfig>,
+}
+
+/// `[initial.trim]`: the steady cruise a scenario starts from (`acutus trim` prints one).
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrimConfig {
+    /// Depth rate ż, m/s, positive down (default 0: level).
+    #[serde(default)]
+    pub depth_rate_m_s: f64,
+    /// Turn rate ψ̇, degrees per second (default 0: straight).
+    #[serde(default)]
+    pub turn_rate_deg_s: f64,
 }
 
 /// `[output]`: what the recorder writes.
