@@ -38,6 +38,26 @@ pub(super) fn check(
             s.decimation()
         )?;
         writeln!(out, "  vehicle {}", sc.vehicle_path().display())?;
+        if let Some(t) = sc.cases().first().map(|c| &c.parameters()["trim"])
+            && t.is_object()
+        {
+            let controls: Vec<String> = t["controls"]
+                .as_object()
+                .into_iter()
+                .flatten()
+                .map(|(k, v)| format!("{k} {:.4}", v.as_f64().unwrap_or(f64::NAN)))
+                .collect();
+            writeln!(
+                out,
+                "  starts from trim: {:.4} m/s, roll {:.3} deg, pitch {:.3} deg, {} (residual \
+                 {:.1e})",
+                t["speed_m_s"].as_f64().unwrap_or(f64::NAN),
+                t["roll_deg"].as_f64().unwrap_or(f64::NAN),
+                t["pitch_deg"].as_f64().unwrap_or(f64::NAN),
+                controls.join(", "),
+                t["residual"].as_f64().unwrap_or(f64::NAN)
+            )?;
+        }
         describe_vehicle(sc.vehicle_file(), out)?;
     } else {
         let v = load_vehicle_file(path)?;

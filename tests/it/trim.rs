@@ -457,3 +457,14 @@ fn acutus_trim_json_and_o_write_the_trim_and_the_block() {
         "{text}"
     );
 }
+
+#[test]
+fn check_prints_the_trim_a_scenario_starts_from() {
+    let out = acutus(["check", "data/scenarios/zigzag.toml"]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("starts from trim: 1.4858 m/s, roll 9.335 deg, pitch -0.181 deg, rudder_deg -0.1225, flap_deg -0.5298"),
+        "{text}"
+    );
+}
