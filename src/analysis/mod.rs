@@ -1,13 +1,18 @@
 //! Analysis of a vehicle about its steady states: the trim (`trim.rs`: the state and the
-//! inputs where the derivative vanishes) and the numerical methods it rests on (`solve.rs`:
-//! central-difference Jacobians, Levenberg-Marquardt).
+//! inputs where the derivative vanishes), the linearisation about it (`linear.rs`: A and B),
+//! its modes and the largest stable step of a method (`modes.rs`), and the numerical methods
+//! they rest on (`solve.rs`: central-difference Jacobians, Levenberg-Marquardt).
 //!
 //! This layer reads the vehicle's derivative and nothing of a scenario; the scenarios
 //! (`initial.trim`) and the CLI (`acutus trim`) call it.
 
+pub mod linear;
+pub mod modes;
 pub mod solve;
 pub mod trim;
 
+pub use linear::{Linearization, linearize};
+pub use modes::{Mode, StepLimit, modes, step_limit, vehicle_step_limit};
 pub use trim::{Control, Cruise, Hover, TRIM_TOLERANCE, Thrust, Trim, cruise, hover};
 
 /// Why a trim was not found.

@@ -3,9 +3,11 @@
 use super::CliError;
 use crate::actuators::AdvanceSpeed;
 use crate::config::{Overrides, Source, VehicleFile, load_vehicle_file};
+use crate::integrator::Method;
 use crate::math::Number;
 use crate::rigid_body::Coriolis;
 use crate::scenario::{Integrator, RunSettings, Scenario};
+use crate::vehicle::Vehicle;
 use nalgebra::{Matrix6, SymmetricEigen, Vector3, Vector6};
 use std::io::Write;
 use std::path::Path;
@@ -38,6 +40,11 @@ pub(super) fn check(
             s.decimation()
         )?;
         writeln!(out, "  vehicle {}", sc.vehicle_path().display())?;
+        if let Integrator::Fixed(m) = s.integrator()
+            && let Some(line) = stable_step(sc.vehicle(), m, Some(s.dt_s()))
+        {
+            writeln!(out, "  {line}")?;
+        }
         if let Some(t) = sc.cases().first().map(|c| &c.parameters()["trim"])
             && t.is_object()
         {
@@ -63,8 +70,32 @@ pub(super) fn check(
         let v = load_vehicle_file(path)?;
         writeln!(out, "{}: valid vehicle", path.display())?;
         describe_vehicle(&v, out)?;
+        if let Some(line) = stable_step(v.vehicle(), Method::Rk4, None) {
+            writeln!(out, "  {line}")?;
+        }
     }
     Ok(())
+}
+
+/// The largest step `method` takes stably on `vehicle` ([`crate::analysis::vehicle_step_limit`])
+/// in words, and whether `dt_s` exceeds it.
+pub(super) fn stable_step(vehicle: &Vehicle, method: Method, dt_s: Option<f64>) -> Option<String> {
+    let limit = crate::analysis::vehicle_step_limit(vehicle, &method.tableau())?;
+    let verdict = match dt_s {
+        Some(dt) if dt > limit.step_s => format!("; dt = {dt} s exceeds it"),
+        Some(dt) => format!("; dt = {dt} s is within it"),
+        None => String::new(),
+    };
+    let l = limit.mode.eigenvalue;
+    let lambda = if limit.mode.oscillatory {
+        format!("{:.3} ± {:.3}i", l.re, l.im)
+    } else {
+        format!("{:.3}", l.re)
+    };
+    Some(format!(
+        "largest stable {method} step {:.4} s (the {} mode, {}, λ = {lambda} /s){verdict}",
+        limit.step_s, limit.mode.motion, limit.at
+    ))
 }
 
 /// The run's integration in words: `100 s at dt = 0.01 s with rk4`, or for Dormand-Prince

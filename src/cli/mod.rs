@@ -4,6 +4,7 @@
 mod animate;
 mod check;
 mod estimate;
+mod linearize;
 mod list;
 mod plot;
 mod progress;
@@ -11,8 +12,9 @@ mod trim;
 
 pub use animate::AnimateArgs;
 pub use estimate::{EstimateArgs, EstimateCommand, EstimateDampingArgs, EstimateHullArgs};
+pub use linearize::{LinearizeArgs, MethodArg};
 pub use plot::PlotArgs;
-pub use trim::TrimArgs;
+pub use trim::{TrimArgs, TrimPoint};
 
 use crate::Error;
 use crate::config::Overrides;
@@ -93,6 +95,14 @@ pub enum Command {
         after_help = "Examples:\n  acutus trim data/vehicles/acutus/vehicle.toml --thruster-v 12\n  acutus trim data/vehicles/acutus/vehicle.toml --speed 1.2 --depth-rate 0.1\n  acutus trim data/vehicles/remus100/vehicle.toml --speed 1.5 --turn-rate 5 --json\n  acutus trim data/vehicles/acutus/vehicle.toml --hover --altitude 2\n\nExit codes: 0 success, 1 no trim found (residual or a control at its limit), 2 bad input."
     )]
     Trim(TrimArgs),
+    /// Linearise a vehicle about a trim (the same options as `acutus trim`): A and B by central
+    /// differences with a step study, the modes (eigenvalues named by their dominant motion:
+    /// surge, sway-yaw, heave-pitch, roll, actuator, neutral) with damping ratio and period or
+    /// time constant, and the largest stable step of a method along them.
+    #[command(
+        after_help = "Examples:\n  acutus linearize data/vehicles/acutus/vehicle.toml --thruster-v 12\n  acutus linearize data/vehicles/acutus/vehicle.toml --speed 1.5 --turn-rate 10 --method bs3\n  acutus linearize data/vehicles/remus100/vehicle.toml --speed 1.5 --json\n  acutus linearize data/vehicles/acutus/vehicle.toml --hover --matrices\n\nExit codes: 0 success, 1 no trim found, 2 bad input."
+    )]
+    Linearize(LinearizeArgs),
     /// List the shipped vehicles and scenarios (from ./data, else the crate's data directory).
     #[command(after_help = "Example:\n  acutus list")]
     List(ListArgs),
@@ -275,6 +285,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Animate(a) => animate::animate(a, out),
         Command::List(a) => list::list(a.dir, out),
         Command::Trim(a) => trim::trim(a, out),
+        Command::Linearize(a) => linearize::linearize(a, out),
         Command::Reproduce(a) => {
             let data = a.data.unwrap_or_else(list::default_data_dir);
             let dir = a.output.unwrap_or_else(|| PathBuf::from("out/reproduce"));
@@ -296,6 +307,17 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     window.check().map_err(|e| CliError::Acutus(e.into()))?;
     let overrides = scenario_overrides(a.vehicle, a.dt);
     let scenario = Scenario::load(&a.scenario, &overrides)?;
+    // A fixed step beyond what the method takes stably on the vehicle's stiffest mode is
+    // allowed (the run may still pass), but never silent.
+    if let crate::scenario::Integrator::Fixed(m) = scenario.settings().integrator()
+        && let Some(line) =
+            check::stable_step(scenario.vehicle(), m, Some(scenario.settings().dt_s()))
+        && line.contains("exceeds")
+    {
+        eprintln!(
+            "warning: {line}: the run may diverge; use a smaller --dt or integrator = \"dopri5\""
+        );
+    }
     let dir = a
         .output
         .unwrap_or_else(|| PathBuf::from("out").join(scenario.name()));

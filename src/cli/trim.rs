@@ -1,5 +1,6 @@
 //! `acutus trim`: a vehicle's steady cruise (or hover) from [`crate::analysis`], printed as a
-//! table, as JSON, or as the `[initial]` block a scenario starts from.
+//! table, as JSON, or as the `[initial]` block a scenario starts from. The operating point's
+//! options ([`TrimPoint`]) are shared with `acutus linearize`.
 
 use super::CliError;
 use crate::analysis::{self, AnalysisError, Cruise, Hover, Thrust, Trim};
@@ -10,9 +11,9 @@ use nalgebra::Vector3;
 use std::io::Write;
 use std::path::PathBuf;
 
-/// Arguments of `acutus trim`.
+/// The operating point of `acutus trim` and `acutus linearize`.
 #[derive(Debug, clap::Args)]
-pub struct TrimArgs {
+pub struct TrimPoint {
     /// Vehicle file (TOML).
     pub vehicle: PathBuf,
     /// Speed through the water |v|, m/s: the thrusters' common command is solved for.
@@ -84,6 +85,14 @@ pub struct TrimArgs {
         allow_negative_numbers = true
     )]
     pub altitude: f64,
+}
+
+/// Arguments of `acutus trim`.
+#[derive(Debug, clap::Args)]
+pub struct TrimArgs {
+    /// The operating point.
+    #[command(flatten)]
+    pub point: TrimPoint,
     /// Print the trim as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -112,7 +121,8 @@ fn finite(option: &'static str, value: f64) -> Result<f64, CliError> {
     }
 }
 
-pub(super) fn trim(a: TrimArgs, out: &mut dyn Write) -> Result<(), CliError> {
+/// Loads the vehicle and solves its trim at the point; the point in words.
+pub(super) fn solve(a: &TrimPoint) -> Result<(Vehicle, Trim, String), CliError> {
     let heading_rad = finite("--heading", a.heading)?.to_radians();
     if a.hover {
         let altitude = finite("--altitude", a.altitude)?;
@@ -129,8 +139,7 @@ pub(super) fn trim(a: TrimArgs, out: &mut dyn Write) -> Result<(), CliError> {
             heading_rad,
         };
         let trim = analysis::hover(&vehicle, &target).map_err(crate::Error::from)?;
-        let heading = format!("hover at {altitude} m altitude");
-        return report(&vehicle, &a, &trim, &heading, out);
+        return Ok((vehicle, trim, format!("hover at {altitude} m altitude")));
     }
     let depth = finite("--depth", a.depth)?;
     if depth <= 0.0 {
@@ -187,6 +196,11 @@ pub(super) fn trim(a: TrimArgs, out: &mut dyn Write) -> Result<(), CliError> {
         "cruise at {depth} m depth, {drive}, depth rate {depth_rate} m/s, turn rate {turn_rate} \
          deg/s"
     );
+    Ok((vehicle, trim, heading))
+}
+
+pub(super) fn trim(a: TrimArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let (vehicle, trim, heading) = solve(&a.point)?;
     report(&vehicle, &a, &trim, &heading, out)
 }
 
@@ -198,7 +212,7 @@ fn report(
     heading: &str,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let block = (!a.hover).then(|| scenario_block(a, trim));
+    let block = (!a.point.hover).then(|| scenario_block(&a.point, trim));
     if let (Some(path), Some(block)) = (&a.output, &block) {
         write_file(path, block.as_bytes()).map_err(crate::Error::from)?;
     }
@@ -212,6 +226,23 @@ fn report(
         )?;
         return Ok(());
     }
+    describe(vehicle, trim, heading, out)?;
+    if let Some(block) = block {
+        match &a.output {
+            Some(path) => writeln!(out, "wrote the scenario block to {}", path.display())?,
+            None => write!(out, "\n{block}")?,
+        }
+    }
+    Ok(())
+}
+
+/// The trim as lines of text: the point, the residual, the state and the controls.
+pub(super) fn describe(
+    vehicle: &Vehicle,
+    trim: &Trim,
+    heading: &str,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
     let e = trim.euler();
     let s = trim.state.as_slice();
     let nu = &s[IDX_VEL..IDX_VEL + 6];
@@ -244,18 +275,12 @@ fn report(
         let (value, unit) = c.display_value();
         writeln!(out, "  {:<12} {value:.4} {unit}", c.name)?;
     }
-    if let Some(block) = block {
-        match &a.output {
-            Some(path) => writeln!(out, "wrote the scenario block to {}", path.display())?,
-            None => write!(out, "\n{block}")?,
-        }
-    }
     Ok(())
 }
 
 /// The block a scenario starts from: `[initial]` at the trim's position and heading, and
 /// `[initial.trim]` with what was asked; the scenario's own section gives the thrust.
-fn scenario_block(a: &TrimArgs, trim: &Trim) -> String {
+fn scenario_block(a: &TrimPoint, trim: &Trim) -> String {
     let thrust = trim
         .controls
         .iter()

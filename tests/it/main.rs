@@ -21,6 +21,7 @@ mod in_memory;
 mod integrators;
 mod invariants;
 mod layers;
+mod modes;
 mod no_panic;
 mod output_targets;
 mod plots;
