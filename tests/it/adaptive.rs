@@ -577,3 +577,121 @@ impl Driver for RampAndJump {
         self.jump.next_breakpoint(t)
     }
 }
+
+#[test]
+fn a_breakpoint_after_the_runs_end_changes_nothing_bit_for_bit() {
+    // The run's last step ends at its end, whatever breakpoint lies beyond it: a ramp read at
+    // stage times (steps across many grid points) with a jump at 5.5 s, in a 5 s run, gives
+    // every sample and count of the ramp alone.
+    let run = |t_b: f64| {
+        let mut d = RampAndJump {
+            t0: 0.0,
+            jump: Jump { t_b, force_n: 2.0 },
+        };
+        run_surge(&mut d, InputTiming::Stage, dopri5(1e-10, 1e-12))
+    };
+    let (a, ra) = run(f64::INFINITY);
+    let (b, rb) = run(5.5);
+    assert_eq!(ra.adaptive, rb.adaptive);
+    assert!(ra.adaptive.unwrap().accepted < 200, "{:?}", ra.adaptive);
+    assert!(
+        a.0.iter()
+            .zip(&b.0)
+            .all(|(x, y)| x.0.to_bits() == y.0.to_bits() && x.1.to_bits() == y.1.to_bits())
+    );
+}
+
+/// Inputs that jump at every grid point (a discrete controller's, here F_k = 0.2 k·h), read at
+/// stage times, plus a [`Jump`].
+struct SteppedAndJump {
+    jump: Jump,
+}
+
+impl SteppedAndJump {
+    fn stepped(&self, t: f64, before: bool) -> f64 {
+        let k = (t / 0.01).round();
+        // The left limit at a grid point is the previous interval's value.
+        let k = if before && (t / 0.01 - k).abs() < 1e-9 {
+            k - 1.0
+        } else {
+            (t / 0.01 + 1e-9).floor()
+        };
+        0.2 * k * 0.01
+    }
+}
+
+impl Driver for SteppedAndJump {
+    fn inputs(&self, t: f64, x: &StateVector) -> Inputs {
+        let mut u = self.jump.inputs(t, x);
+        u.wrench_b[0] += self.stepped(t, false);
+        u
+    }
+    fn inputs_before(&self, t: f64, x: &StateVector) -> Inputs {
+        let mut u = self.jump.inputs_before(t, x);
+        u.wrench_b[0] += self.stepped(t, true);
+        u
+    }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.jump.next_breakpoint(t)
+    }
+}
+
+#[test]
+fn a_jump_just_before_a_grid_point_under_stepped_staged_inputs_costs_no_extra_rejections() {
+    // Staged inputs that change at every grid point make each step end at the next one; a
+    // schedule's jump 3e-11 s before a grid point is taken as that point, and its staged
+    // inputs switch at the step's end, not inside it: the run costs what the jump on the grid
+    // point costs, to the step.
+    let stats = |t_b: f64| {
+        let mut d = SteppedAndJump {
+            jump: Jump { t_b, force_n: 2.0 },
+        };
+        run_surge(&mut d, InputTiming::Stage, dopri5(1e-10, 1e-12))
+            .1
+            .adaptive
+            .unwrap()
+    };
+    assert_eq!(stats(1.0 - 3e-11), stats(1.0));
+}
+
+/// Stops at the first grid point at or after `t_stop`.
+struct StopAt {
+    t_stop: f64,
+}
+
+impl Driver for StopAt {
+    fn inputs(&self, _t: f64, _x: &StateVector) -> Inputs {
+        let mut u = Inputs::default();
+        u.wrench_b[0] = 1.0;
+        u
+    }
+    fn after_step(&mut self, t: f64, _x: &StateVector) -> acutus::scenario::Flow {
+        if t >= self.t_stop - 1e-12 {
+            acutus::scenario::Flow::Stop
+        } else {
+            acutus::scenario::Flow::Continue
+        }
+    }
+}
+
+#[test]
+fn a_dopri5_run_stopped_by_its_driver_says_so_and_one_run_to_its_end_says_that() {
+    use acutus::scenario::StopReason;
+    let (obs, out) = run_surge(
+        &mut StopAt { t_stop: 1.0 },
+        InputTiming::Held,
+        dopri5(1e-8, 1e-10),
+    );
+    assert_eq!((out.reason, out.steps), (StopReason::Requested, 100));
+    assert!(
+        (out.t_s - 1.0).abs() < 1e-12 && obs.0.len() == 101,
+        "{}",
+        out.t_s
+    );
+    let (_, out) = run_surge(
+        &mut StopAt { t_stop: 9.0 },
+        InputTiming::Held,
+        dopri5(1e-8, 1e-10),
+    );
+    assert_eq!((out.reason, out.steps), (StopReason::EndTime, 500));
+}
