@@ -152,3 +152,63 @@ impl<D: Driver> Driver for DepthRating<'_, D> {
         self.inner.extras(t, x, inputs, out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::State;
+    use nalgebra::Vector3;
+
+    /// A driver that records its plan and has one breakpoint, at 1.5 s.
+    #[derive(Default)]
+    struct Recorder {
+        planned_dt_s: Option<f64>,
+    }
+
+    impl Driver for Recorder {
+        fn plan(&mut self, settings: &RunSettings) {
+            self.planned_dt_s = Some(settings.dt_s());
+        }
+        fn inputs(&self, _t: f64, _x: &StateVector) -> Inputs {
+            Inputs::default()
+        }
+        fn next_breakpoint(&self, t: f64) -> Option<f64> {
+            (t < 1.5).then_some(1.5)
+        }
+    }
+
+    fn at_depth(z: f64) -> StateVector {
+        State::at_rest(Vector3::new(0.0, 0.0, z), Default::default()).to_vector()
+    }
+
+    #[test]
+    fn the_rating_fires_once_however_often_the_vehicle_passes_it() {
+        // Down past 10 m at 1 s, back up to 5 m, down again: the record keeps 1 s, and once
+        // fired the rating is watched no more (the runner sees no function to locate).
+        let mut inner = Recorder::default();
+        let mut r = DepthRating::new(&mut inner, 10.0, false);
+        let mut x = at_depth(5.0);
+        r.initialize(0.0, &mut x);
+        assert_eq!(r.event(0.0, &x), Some(-5.0));
+        let mut deep = at_depth(10.0);
+        assert_eq!(r.on_event(1.0, &mut deep), Flow::Continue);
+        assert_eq!(r.log().exceeded_at_s, Some(1.0));
+        r.after_step(2.0, &at_depth(5.0));
+        assert_eq!(r.event(2.0, &at_depth(5.0)), None);
+        r.after_step(3.0, &at_depth(12.0));
+        assert_eq!(r.event(3.0, &at_depth(12.0)), None);
+        assert_eq!(r.log().exceeded_at_s, Some(1.0));
+    }
+
+    #[test]
+    fn the_rating_passes_the_plan_and_the_breakpoints_through() {
+        let mut inner = Recorder::default();
+        {
+            let mut r = DepthRating::new(&mut inner, 10.0, true);
+            r.plan(&RunSettings::new(0.02, 1.0).unwrap());
+            assert_eq!(r.next_breakpoint(0.0), Some(1.5));
+            assert_eq!(r.next_breakpoint(2.0), None);
+        }
+        assert_eq!(inner.planned_dt_s, Some(0.02));
+    }
+}
