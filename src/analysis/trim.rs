@@ -76,20 +76,29 @@ pub struct Hover {
 pub struct Control {
     /// What it is: a surface kind (`rudder`, `flap`), `thrusters`, or a rotor's name.
     pub name: String,
-    /// Its value in SI: rad for surfaces and rad/s for rotors, V for thrusters.
+    /// Its value in SI: rad for surfaces, V for voltage-driven thrusters, rad/s for
+    /// propellers' shaft speeds and rotors.
     pub value: f64,
     /// Its range, in the same unit.
     pub range: (f64, f64),
+    /// The unit files and CSV columns give it in: `deg`, `V` or `rpm`.
+    pub unit: &'static str,
 }
 
 impl Control {
-    /// The value in the unit files use: degrees for surfaces, volts, rad/s.
+    /// The value in [`Control::unit`].
     pub fn display_value(&self) -> (f64, &'static str) {
-        match self.name.as_str() {
-            "rudder" | "flap" => (self.value.to_degrees(), "deg"),
-            "thrusters" => (self.value, "V"),
-            _ => (self.value, "rad/s"),
-        }
+        let v = match self.unit {
+            "deg" => self.value.to_degrees(),
+            "rpm" => self.value * 60.0 / std::f64::consts::TAU,
+            _ => self.value,
+        };
+        (v, self.unit)
+    }
+
+    /// The key of the value in JSON: `flap_deg`, `thrusters_v`, `front_left_rpm`.
+    pub fn key(&self) -> String {
+        format!("{}_{}", self.name, self.unit.to_lowercase())
     }
 
     /// Whether the value sits on its range's end (within 1e-9 of the range).
@@ -120,20 +129,14 @@ impl Trim {
         State::from_vector(&self.state).euler()
     }
 
-    /// The trim as JSON: attitude (deg), velocities, each control under `<name>_<unit>`
-    /// (`flap_deg`, `thrusters_v`, `front_left_rad_s`), the residual and the iterations.
+    /// The trim as JSON: attitude (deg), velocities, each control under [`Control::key`] in
+    /// its unit, the residual and the iterations.
     pub fn to_json(&self) -> serde_json::Value {
         let e = self.euler();
         let v = &self.state.as_slice()[IDX_VEL..IDX_VEL + 6];
         let mut controls = serde_json::Map::new();
         for c in &self.controls {
-            let (value, unit) = c.display_value();
-            let suffix = match unit {
-                "deg" => "deg",
-                "V" => "v",
-                _ => "rad_s",
-            };
-            controls.insert(format!("{}_{suffix}", c.name), serde_json::json!(value));
+            controls.insert(c.key(), serde_json::json!(c.display_value().0));
         }
         serde_json::json!({
             "position_m": &self.state.as_slice()[..3],
@@ -301,6 +304,7 @@ pub fn cruise(vehicle: &Vehicle, target: &Cruise, base: &Inputs) -> Result<Trim,
             name: kind.as_str().to_string(),
             value: y[8 + i],
             range: vehicle.surfaces()[ks[0]].limits_rad(),
+            unit: "deg",
         })
         .collect();
     if layout.thrust {
@@ -309,6 +313,7 @@ pub fn cruise(vehicle: &Vehicle, target: &Cruise, base: &Inputs) -> Result<Trim,
             name: "thrusters".to_string(),
             value: y[8 + layout.kinds.len()],
             range: (-th.max_command_v(), th.max_command_v()),
+            unit: if th.propeller().is_some() { "rpm" } else { "V" },
         });
     }
     finish(state, inputs, controls, &solution)
@@ -360,6 +365,7 @@ pub fn hover(vehicle: &Vehicle, target: &Hover) -> Result<Trim, AnalysisError> {
             name: r.name().to_string(),
             value: y[2 + k],
             range: (r.clamp(f64::NEG_INFINITY), r.clamp(f64::INFINITY)),
+            unit: "rpm",
         })
         .collect();
     finish(state, inputs, controls, &solution)

@@ -24,7 +24,7 @@ pub struct TrimPoint {
         allow_negative_numbers = true
     )]
     pub speed: Option<f64>,
-    /// Every thruster's command, V: the speed follows.
+    /// Every thruster's command, V (a propeller's: rad/s of shaft speed): the speed follows.
     #[arg(
         long,
         value_name = "VOLTS",
@@ -285,7 +285,13 @@ fn scenario_block(a: &TrimPoint, trim: &Trim) -> String {
         .controls
         .iter()
         .find(|c| c.name == "thrusters")
-        .map(|c| format!("thruster_v = {}", c.value))
+        .map(|c| {
+            if c.unit == "V" {
+                format!("thruster_v = {}", c.value)
+            } else {
+                format!("thruster_fraction = {}", c.value / c.range.1)
+            }
+        })
         .or(a.thruster_v.map(|v| format!("thruster_v = {v}")))
         .or(a
             .thruster_fraction
