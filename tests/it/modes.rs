@@ -238,3 +238,59 @@ fn acutus_linearize_prints_the_modes_the_step_and_the_study_and_json() {
     let l = -v["limiting_mode"]["eigenvalue"][0].as_f64().unwrap();
     assert!((h * l - 2.0).abs() < 1e-6, "{h} {l}");
 }
+
+#[test]
+fn the_kinematic_rows_of_a_are_the_euler_rates_and_r_nb_derivatives() {
+    // About the corrected Acutus's 20 deg/s turn (roll 9.9 deg, pitch -1.0 deg, q and r not
+    // zero), the rows of φ̇, θ̇, ψ̇ and ż against their analytic partial derivatives (Fossen
+    // 2011, eq. 2.41; ż = −u sθ + v cθ sφ + w cθ cφ): central differences of smooth functions,
+    // 1e-8.
+    let v = load_vehicle(&root().join("data/vehicles/acutus/vehicle.toml")).unwrap();
+    let target = Cruise {
+        position_m: Vector3::new(0.0, 0.0, 5.0),
+        heading_rad: 0.0,
+        depth_rate_m_s: 0.0,
+        turn_rate_rad_s: 20f64.to_radians(),
+        thrust: Thrust::Speed(1.5),
+    };
+    let t = analysis::cruise(&v, &target, &Inputs::default()).unwrap();
+    let a = analysis::linearize(&v, &t).a;
+    let x = &t.state;
+    let e = acutus::vehicle::State::from_vector(x).euler();
+    let (sf, cf) = e.roll.sin_cos();
+    let (st, ct) = e.pitch.sin_cos();
+    let tt = st / ct;
+    let (u, vv, w, q, r) = (x[7], x[8], x[9], x[11], x[12]);
+    // (row, column, value): rows 6..8 are φ̇, θ̇, ψ̇; row 11 is ż; columns u v w p q r φ θ.
+    let expected = [
+        (6, 3, 1.0),
+        (6, 4, sf * tt),
+        (6, 5, cf * tt),
+        (6, 6, (q * cf - r * sf) * tt),
+        (6, 7, (q * sf + r * cf) / (ct * ct)),
+        (7, 4, cf),
+        (7, 5, -sf),
+        (7, 6, -q * sf - r * cf),
+        (8, 4, sf / ct),
+        (8, 5, cf / ct),
+        (8, 6, (q * cf - r * sf) / ct),
+        (8, 7, (q * sf + r * cf) * st / (ct * ct)),
+        (11, 0, -st),
+        (11, 1, ct * sf),
+        (11, 2, ct * cf),
+        (11, 6, vv * ct * cf - w * ct * sf),
+        (11, 7, -u * ct - vv * st * sf - w * st * cf),
+    ];
+    for (i, j, want) in expected {
+        assert!(
+            (a[(i, j)] - want).abs() < 1e-8,
+            "A[{i}][{j}] = {} not {want}",
+            a[(i, j)]
+        );
+    }
+    assert!(
+        q.abs() > 1e-2 && r.abs() > 0.3 && e.pitch.abs() > 1e-2,
+        "{q} {r} {}",
+        e.pitch
+    );
+}
