@@ -33,8 +33,8 @@
 //! Modules depend one way, each on its own layer and those below:
 //!
 //! ```text
-//! math → rigid_body, hydro, actuators → vehicle → integrator, stepping → control → estimate
-//!      → config → output → scenario → error → reproduce, fixtures → cli
+//! math → rigid_body, hydro, actuators → vehicle → integrator, stepping → control
+//!      → estimate, analysis → config → output → scenario → error → reproduce, fixtures → cli
 //! ```
 //! The vehicle is the derivative and nothing of the solver; [`stepping`] keeps what a step can
 //! reuse. `output` (CSV schema and writer, run reader, figures) names no scenario type, so the

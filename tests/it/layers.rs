@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! math → rigid_body, hydro, actuators → vehicle → integrator, stepping → control
-//!      → estimate → config → output → scenario → error → reproduce, fixtures → cli
+//!      → estimate, analysis → config → output → scenario → error → reproduce, fixtures → cli
 //! ```
 //!
 //! `output` (the CSV schema and recorder, the run reader, the figures) sits below `scenario`:
