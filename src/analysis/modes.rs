@@ -197,13 +197,7 @@ pub fn vehicle_step_limit(vehicle: &Vehicle, tableau: &ButcherTableau) -> Option
     for (k, th) in vehicle.thrusters().iter().enumerate() {
         full.thrusters_v[k] = th.max_command_v();
     }
-    let target = Cruise {
-        position_m,
-        heading_rad: 0.0,
-        depth_rate_m_s: 0.0,
-        turn_rate_rad_s: 0.0,
-        thrust: Thrust::Given,
-    };
+    let target = Cruise::straight_level(position_m, Thrust::Given);
     let mut points: Vec<(&'static str, Trim)> = Vec::new();
     match cruise(vehicle, &target, &full) {
         Ok(t) => points.push(("cruise at full thrust", t)),

@@ -62,6 +62,19 @@ pub struct Cruise {
     pub thrust: Thrust,
 }
 
+impl Cruise {
+    /// A straight and level cruise at `position_m`, heading north.
+    pub fn straight_level(position_m: Vector3<f64>, thrust: Thrust) -> Self {
+        Self {
+            position_m,
+            heading_rad: 0.0,
+            depth_rate_m_s: 0.0,
+            turn_rate_rad_s: 0.0,
+            thrust,
+        }
+    }
+}
+
 /// A hover in air with the rotors on, at rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hover {

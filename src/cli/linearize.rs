@@ -3,7 +3,7 @@
 //! and the step study of the central differences; as a table or as JSON.
 
 use super::CliError;
-use super::trim::{TrimPoint, describe, solve};
+use super::trim::{TrimPoint, describe, print_json, solve};
 use crate::analysis::{self, Linearization, Mode};
 use crate::integrator::Method;
 use serde_json::{Value, json};
@@ -77,12 +77,7 @@ pub(super) fn linearize(a: LinearizeArgs, out: &mut dyn Write) -> Result<(), Cli
                 "max_change": study,
             },
         });
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&v).unwrap_or_default()
-        )?;
-        return Ok(());
+        return print_json(&v, out);
     }
     describe(&vehicle, &trim, &heading, out)?;
     writeln!(out, "\nmodes (fastest first; pairs once):")?;

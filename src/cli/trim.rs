@@ -219,12 +219,7 @@ fn report(
     if a.json {
         let mut v = trim.to_json();
         v["vehicle"] = serde_json::json!(vehicle.name());
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&v).unwrap_or_default()
-        )?;
-        return Ok(());
+        return print_json(&v, out);
     }
     describe(vehicle, trim, heading, out)?;
     if let Some(block) = block {
@@ -233,6 +228,16 @@ fn report(
             None => write!(out, "\n{block}")?,
         }
     }
+    Ok(())
+}
+
+/// Prints `v` as pretty JSON.
+pub(super) fn print_json(v: &serde_json::Value, out: &mut dyn Write) -> Result<(), CliError> {
+    writeln!(
+        out,
+        "{}",
+        serde_json::to_string_pretty(v).unwrap_or_default()
+    )?;
     Ok(())
 }
 

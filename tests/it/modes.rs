@@ -35,13 +35,7 @@ fn neutral_cylinder() -> Vehicle {
 
 /// The trim at rest: nothing to solve but the attitude (level).
 fn at_rest(v: &Vehicle) -> Trim {
-    let target = Cruise {
-        position_m: Vector3::new(0.0, 0.0, 5.0),
-        heading_rad: 0.0,
-        depth_rate_m_s: 0.0,
-        turn_rate_rad_s: 0.0,
-        thrust: Thrust::Given,
-    };
+    let target = Cruise::straight_level(Vector3::new(0.0, 0.0, 5.0), Thrust::Given);
     analysis::cruise(v, &target, &Inputs::default()).unwrap()
 }
 
@@ -114,13 +108,7 @@ fn the_step_study_shows_second_order_differences_down_to_rounding() {
     let v = load_vehicle(&root().join("data/vehicles/acutus/vehicle.toml")).unwrap();
     let mut u = Inputs::default();
     u.thrusters_v[0] = 12.0;
-    let target = Cruise {
-        position_m: Vector3::new(0.0, 0.0, 5.0),
-        heading_rad: 0.0,
-        depth_rate_m_s: 0.0,
-        turn_rate_rad_s: 0.0,
-        thrust: Thrust::Given,
-    };
+    let target = Cruise::straight_level(Vector3::new(0.0, 0.0, 5.0), Thrust::Given);
     let t = analysis::cruise(&v, &target, &u).unwrap();
     let study = analysis::linear::step_study(&v, &t, &[1e-3, 1e-4, 1e-5, 1e-6, 1e-7]);
     let scale = analysis::linearize(&v, &t).a.amax();
