@@ -11,6 +11,7 @@ mod bad_inputs;
 mod blend;
 mod cfd_damping;
 mod cli;
+mod continuity;
 mod depth_rating;
 mod derivatives;
 mod determinism;
