@@ -126,13 +126,13 @@ fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> 
     let lu = m.lu();
     let mut v = DVector::from_element(n, Complex::new(1.0, 0.3));
     for _ in 0..3 {
-        match lu.solve(&v) {
-            Some(w) if w.norm() > 0.0 && w.iter().all(|c| c.re.is_finite() && c.im.is_finite()) => {
-                let nrm = w.norm();
-                v = w.unscale(nrm);
-            }
-            _ => break,
+        // A singular shifted matrix (λ exactly at the shift) keeps the last vector.
+        let Some(w) = lu.solve(&v) else { break };
+        let nrm = w.norm();
+        if !(nrm.is_finite() && nrm > 0.0) {
+            break;
         }
+        v = w.unscale(nrm);
     }
     v
 }

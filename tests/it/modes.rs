@@ -87,7 +87,20 @@ fn a_neutral_cylinders_modes_are_its_analytic_decoupled_ones() {
         (roll.damping_ratio.unwrap() - zeta).abs() < 1e-8,
         "{roll:?}"
     );
-    assert!(roll.oscillatory && roll.period_s.is_some());
+    let omega_d = (4.0 * 0.02 * wbg - 0.01f64).sqrt() / (2.0 * 0.02);
+    let period = roll.period_s.unwrap();
+    assert!(
+        (period - std::f64::consts::TAU / omega_d).abs() < 1e-6,
+        "{roll:?}"
+    );
+    assert!(roll.oscillatory && roll.time_constant_s.is_none());
+    // Surge is first order: τ = (m + X_u̇) / X_u = 11 / 2 s.
+    let surge = modes.iter().find(|m| m.motion == "surge").unwrap();
+    assert!(
+        (surge.time_constant_s.unwrap() - 5.5).abs() < 1e-8,
+        "{surge:?}"
+    );
+    assert!(surge.period_s.is_none() && (surge.damping_ratio.unwrap() - 1.0).abs() < 1e-12);
     // The fastest mode sets RK4's step: a real λ = −d/m gives 2.785/|λ|.
     let (h, m) = analysis::step_limit(&modes).unwrap();
     let fastest = modes
