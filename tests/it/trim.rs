@@ -419,6 +419,18 @@ fn acutus_trim_exits_2_on_bad_options_and_1_when_there_is_no_trim() {
         assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
         assert!(err.contains(says), "{args:?}: {err}");
     }
+    // REMUS 100's 15 deg rudder cannot hold 8 deg/s at 1.5 m/s: the rudder ends on its stop.
+    let out = acutus([
+        "trim",
+        "data/vehicles/remus100/vehicle.toml",
+        "--speed",
+        "1.5",
+        "--turn-rate",
+        "8",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("at the end of their range: rudder"), "{err}");
     let out = acutus(["trim", "data/vehicles/remus100/vehicle.toml", "--hover"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("a hover trim needs rotors"));
