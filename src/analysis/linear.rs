@@ -5,7 +5,7 @@
 //!
 //! ```text
 //! y = [u, v, w, p, q, r, φ, θ, ψ, x_n, y_n, z_n, lags...]
-//! ẏ = [ν̇ (the derivative), Euler rates (Fossen 2011, eq. 2.41), R_nb v_b, lag rates]
+//! ẏ = [ν̇ (the derivative), Euler rates (Fossen 2021, sect. 2.2.1), R_nb v_b, lag rates]
 //! ```
 //!
 //! with every actuator lag the vehicle has (thruster voltages, rotor speeds, servo angles) as

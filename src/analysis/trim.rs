@@ -4,7 +4,7 @@
 //! **Cruise** (underwater, [`Cruise`]). Unknowns: the body velocity ν = (u, v, w, p, q, r),
 //! roll φ and pitch θ, one deflection per kind of control surface (every rudder at one angle,
 //! every flap at one angle), and, when a speed is asked for, one command shared by the
-//! thrusters. Equations (Fossen 2011, sect. 2.2.1 for the Euler-angle rates):
+//! thrusters. Equations (Fossen 2021, sect. 2.2.1 for the Euler-angle rates):
 //!
 //! ```text
 //! ν̇ = 0                                   (6: the forces balance)

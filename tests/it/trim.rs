@@ -63,7 +63,7 @@ fn release(
     keep.0
 }
 
-/// The Euler angles' rates (φ̇, θ̇, ψ̇) of a state (Fossen 2011, eq. 2.41).
+/// The Euler angles' rates (φ̇, θ̇, ψ̇) of a state (Fossen 2021, sect. 2.2.1).
 fn euler_rates(x: &StateVector) -> [f64; 3] {
     let e = State::from_vector(x).euler();
     let (p, q, r) = (x[IDX_VEL + 3], x[IDX_VEL + 4], x[IDX_VEL + 5]);
