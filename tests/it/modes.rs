@@ -75,10 +75,12 @@ fn a_neutral_cylinders_modes_are_its_analytic_decoupled_ones() {
             .find(|m| (m.eigenvalue - lambda).norm() < 1e-8 && m.motion == motion);
         assert!(found.is_some(), "{lambda} ({motion}) not in {modes:#?}");
     }
-    assert_eq!(
-        modes.iter().filter(|m| m.motion == "neutral").count(),
-        4,
-        "{modes:#?}"
+    let neutral: Vec<_> = modes.iter().filter(|m| m.motion == "neutral").collect();
+    assert_eq!(neutral.len(), 4, "{modes:#?}");
+    assert!(
+        neutral
+            .iter()
+            .all(|m| m.largest_stable_step_s.is_none() && m.damping_ratio.is_none())
     );
     // Roll is a pair (K_p² < 4 I W BG): ζ = K_p / (2 √(I W BG)), period 2π/ω_d.
     let roll = modes.iter().find(|m| m.motion == "roll").unwrap();
@@ -293,5 +295,31 @@ fn the_kinematic_rows_of_a_are_the_euler_rates_and_r_nb_derivatives() {
         q.abs() > 1e-2 && r.abs() > 0.3 && e.pitch.abs() > 1e-2,
         "{q} {r} {}",
         e.pitch
+    );
+}
+
+#[test]
+fn rotor_lags_faster_than_the_roll_mode_set_the_vehicles_step() {
+    // The corrected Acutus with rotor lags of 10 ms instead of 60 ms: the lag's −100 /s sets
+    // RK4's step at 2.785 / 100 s (the shipped lags, −16.7 /s, leave it to the cruise's roll).
+    // The lags are states in the cruise too, so the hover adds only the airframe's slow modes.
+    let path = root().join("data/vehicles/acutus/vehicle.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(
+        text.matches("time_constant_s = 0.06").count(),
+        4,
+        "the rotors' lags"
+    );
+    let fast = text.replace("time_constant_s = 0.06", "time_constant_s = 0.01");
+    let src = Source::from_text(&path, fast);
+    let v = src.parse::<VehicleConfig>().unwrap().build(&src).unwrap();
+    let limit = analysis::vehicle_step_limit(&v, &Method::Rk4.tableau()).unwrap();
+    assert!((limit.step_s - 0.02785293563).abs() < 1e-9, "{limit:?}");
+    assert_eq!(limit.mode.motion, "actuator");
+    let shipped = load_vehicle(&path).unwrap();
+    let limit = analysis::vehicle_step_limit(&shipped, &Method::Rk4.tableau()).unwrap();
+    assert_eq!(
+        (limit.at, limit.mode.motion),
+        ("cruise at full thrust", "roll")
     );
 }

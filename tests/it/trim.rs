@@ -212,6 +212,10 @@ fn a_hover_trim_hangs_still_in_air() {
         .iter()
         .fold(0.0f64, |m, d| m.max(d.abs()));
     assert!(worst < 1e-12, "{worst:e}");
+    // 548.44 rad/s is 5237.2 rpm, the unit of the rotors' CSV columns.
+    let (rpm, unit) = t.controls[0].display_value();
+    assert_eq!(unit, "rpm");
+    assert!((rpm - 5237.17).abs() < 0.01, "{rpm}");
     let speeds: Vec<f64> = t.controls.iter().map(|c| c.value).collect();
     assert_eq!(speeds.len(), 4);
     assert!(
