@@ -41,7 +41,7 @@ pub(super) fn check(
         )?;
         writeln!(out, "  vehicle {}", sc.vehicle_path().display())?;
         if let Integrator::Fixed(m) = s.integrator()
-            && let Some(line) = stable_step(sc.vehicle(), m, Some(s.dt_s()))
+            && let Some((line, _)) = stable_step(sc.vehicle(), m, Some(s.dt_s()))
         {
             writeln!(out, "  {line}")?;
         }
@@ -70,7 +70,7 @@ pub(super) fn check(
         let v = load_vehicle_file(path)?;
         writeln!(out, "{}: valid vehicle", path.display())?;
         describe_vehicle(&v, out)?;
-        if let Some(line) = stable_step(v.vehicle(), Method::Rk4, None) {
+        if let Some((line, _)) = stable_step(v.vehicle(), Method::Rk4, None) {
             writeln!(out, "  {line}")?;
         }
     }
@@ -78,11 +78,16 @@ pub(super) fn check(
 }
 
 /// The largest step `method` takes stably on `vehicle` ([`crate::analysis::vehicle_step_limit`])
-/// in words, and whether `dt_s` exceeds it.
-pub(super) fn stable_step(vehicle: &Vehicle, method: Method, dt_s: Option<f64>) -> Option<String> {
+/// in words, with whether `dt_s` exceeds it.
+pub(super) fn stable_step(
+    vehicle: &Vehicle,
+    method: Method,
+    dt_s: Option<f64>,
+) -> Option<(String, bool)> {
     let limit = crate::analysis::vehicle_step_limit(vehicle, &method.tableau())?;
+    let exceeds = dt_s.is_some_and(|dt| dt > limit.step_s);
     let verdict = match dt_s {
-        Some(dt) if dt > limit.step_s => format!("; dt = {dt} s exceeds it"),
+        Some(dt) if exceeds => format!("; dt = {dt} s exceeds it"),
         Some(dt) => format!("; dt = {dt} s is within it"),
         None => String::new(),
     };
@@ -92,10 +97,11 @@ pub(super) fn stable_step(vehicle: &Vehicle, method: Method, dt_s: Option<f64>) 
     } else {
         format!("{:.3}", l.re)
     };
-    Some(format!(
+    let line = format!(
         "largest stable {method} step {:.4} s (the {} mode, {}, λ = {lambda} /s){verdict}",
         limit.step_s, limit.mode.motion, limit.at
-    ))
+    );
+    Some((line, exceeds))
 }
 
 /// The run's integration in words: `100 s at dt = 0.01 s with rk4`, or for Dormand-Prince

@@ -310,9 +310,8 @@ fn run_scenario(a: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     // A fixed step beyond what the method takes stably on the vehicle's stiffest mode is
     // allowed (the run may still pass), but never silent.
     if let crate::scenario::Integrator::Fixed(m) = scenario.settings().integrator()
-        && let Some(line) =
+        && let Some((line, true)) =
             check::stable_step(scenario.vehicle(), m, Some(scenario.settings().dt_s()))
-        && line.contains("exceeds")
     {
         eprintln!(
             "warning: {line}: the run may diverge; use a smaller --dt or integrator = \"dopri5\""
